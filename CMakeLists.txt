@@ -1,0 +1,37 @@
+cmake_minimum_required(VERSION 3.25)
+project(crushband VERSION 0.1.0 LANGUAGES CXX)
+
+if(NOT CMAKE_BUILD_TYPE)
+  message(FATAL_ERROR "Set CMAKE_BUILD_TYPE (use a preset: cmake --preset release). "
+                      "Debian's deal.II is a DebugRelease install and needs it to pick a library.")
+endif()
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+add_compile_options(-Wall -Wextra -Wpedantic)
+if(CMAKE_BUILD_TYPE STREQUAL "Release")
+  add_compile_options(-O3)
+  add_compile_options(-march=native)
+  # GCC 12 reports false maybe-uninitialized warnings inside Eigen's AVX-512 intrinsics.
+  add_compile_options(-Wno-maybe-uninitialized)
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(tomlplusplus REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(OpenMP REQUIRED)
+find_package(Boost 1.74 REQUIRED)
+
+add_subdirectory(shared_material)
+add_subdirectory(scene)
+add_subdirectory(verification)
+add_subdirectory(apps)
+
+include(CTest)
+if(BUILD_TESTING)
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()

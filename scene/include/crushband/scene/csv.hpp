@@ -1,0 +1,30 @@
+#pragma once
+// A CSV file with a header, written row by row and flushed, so an interrupted run keeps every
+// row it wrote.
+#include <cstdio>
+#include <filesystem>
+#include <initializer_list>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace crushband::scene {
+
+class CsvWriter {
+ public:
+  CsvWriter(const std::filesystem::path& file, std::vector<std::string> columns);
+  ~CsvWriter();
+  CsvWriter(const CsvWriter&) = delete;
+  CsvWriter& operator=(const CsvWriter&) = delete;
+
+  void row(std::span<const double> values);
+  void row(std::initializer_list<double> values) { row(std::span<const double>(values.begin(), values.size())); }
+  std::size_t columns() const { return columns_; }
+
+ private:
+  std::FILE* out_ = nullptr;
+  std::size_t columns_ = 0;
+  std::filesystem::path file_;
+};
+
+}  // namespace crushband::scene

@@ -1,0 +1,32 @@
+#include "crushband/scene/csv.hpp"
+
+#include <cerrno>
+#include <cstring>
+#include <stdexcept>
+
+namespace crushband::scene {
+
+CsvWriter::CsvWriter(const std::filesystem::path& file, std::vector<std::string> columns)
+    : columns_(columns.size()), file_(file) {
+  if (file.has_parent_path()) std::filesystem::create_directories(file.parent_path());
+  out_ = std::fopen(file.string().c_str(), "w");
+  if (!out_) throw std::runtime_error(file.string() + ": cannot write: " + std::strerror(errno));
+  for (std::size_t i = 0; i < columns.size(); ++i) std::fprintf(out_, i ? ",%s" : "%s", columns[i].c_str());
+  std::fputc('\n', out_);
+  std::fflush(out_);
+}
+
+CsvWriter::~CsvWriter() {
+  if (out_) std::fclose(out_);
+}
+
+void CsvWriter::row(std::span<const double> values) {
+  if (values.size() != columns_)
+    throw std::logic_error(file_.string() + ": row of " + std::to_string(values.size()) + " values for " +
+                           std::to_string(columns_) + " columns");
+  for (std::size_t i = 0; i < values.size(); ++i) std::fprintf(out_, i ? ",%.17g" : "%.17g", values[i]);
+  std::fputc('\n', out_);
+  std::fflush(out_);
+}
+
+}  // namespace crushband::scene

@@ -1,0 +1,51 @@
+#pragma once
+// The one material-point update that every solver calls (MODEL.md §2, last item):
+// (state_n, ε_n+1, ε̄_eq,n+1) → (state_n+1, σ, tangent).
+#include "crushband/material/parameters.hpp"
+#include "crushband/material/tensor.hpp"
+
+namespace crushband::material {
+
+struct State {
+  Tensor2 strain = Tensor2::Zero();          // ε, from the pre-stressed initial state
+  Tensor2 elastic_strain = Tensor2::Zero();  // εᵉ, starts at εᵉ0 = Cᵉ⁻¹:σ0
+  Tensor2 plastic_strain = Tensor2::Zero();  // εᵖ
+  Tensor2 stress = Tensor2::Zero();          // σ
+  Tensor2 initial_elastic_strain = Tensor2::Zero();  // εᵉ0, for strain_reference = stress_free
+  double kappa = 0.0;                        // history variable of Eq. 4
+  double damage = 0.0;                       // d
+  double pc = 0.0;                           // p_c
+  double plastic_volumetric_strain = 0.0;    // ε_v^p
+  double accumulated_plastic_strain = 0.0;   // Σ √(2/3)‖Δεᵖ‖
+  bool plastic = false;                      // the last update was plastic
+  bool damage_growing = false;               // the last update raised κ
+};
+
+// σ0 = σ_c·1, εᵉ0 = Cᵉ⁻¹:σ0, ε = 0, κ = κ0 (MODEL.md §0); pc0 may differ per point.
+State initial_state(const Parameters& p, double confining, double pc0);
+inline State initial_state(const Parameters& p, double confining) {
+  return initial_state(p, confining, p.pc0);
+}
+
+// The strain tensor that feeds ε_eq under damage.driver and strain_reference (MODEL.md §1).
+Tensor2 damage_driving_strain(const ModelOptions& o, const State& state_n, const Tensor2& strain_new);
+// The local ε_eq a solver averages into ε̄_eq for this step.
+double local_equivalent_strain(const Parameters& p, const ModelOptions& o, const State& state_n,
+                               const Tensor2& strain_new);
+
+enum class UpdateStatus { ok, return_mapping_failed };
+
+struct Update {
+  State state;
+  UpdateStatus status = UpdateStatus::ok;
+  int iterations = 0;                          // return-mapping iterations
+  Tangent tangent = Tangent::Zero();           // ∂σ/∂ε_n+1 at fixed ε̄ (consistent)
+  Mandel dstress_dnonlocal = Mandel::Zero();   // ∂σ/∂ε̄_eq,n+1
+};
+
+// Damage first (from ε̄ of this step), then plasticity with moduli frozen at f(d_n+1).
+// The tangents are filled only when with_tangent is set (implicit solvers, bifurcation).
+Update update(const Parameters& p, const ModelOptions& o, const State& state_n,
+              const Tensor2& strain_new, double nonlocal_equivalent_strain, bool with_tangent);
+
+}  // namespace crushband::material

@@ -1,0 +1,5 @@
+add_library(verification
+  src/material_point_driver.cpp)
+add_library(crushband::verification ALIAS verification)
+target_include_directories(verification PUBLIC include)
+target_link_libraries(verification PUBLIC scene shared_material)
