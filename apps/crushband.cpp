@@ -15,12 +15,13 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string(CRUSHBAND_VERSION));
   app.require_subcommand(1);
 
-  fs::path point_file, point_out;
+  fs::path point_file, point_out, point_plot;
   bool point_bifurcation = false;
   auto* point = app.add_subcommand("point", "Drive one material point along the [path] of FILE");
   point->add_option("FILE", point_file, "point file (TOML)")->required();
   point->add_option("--out", point_out, "CSV to write")->required();
   point->add_flag("--bifurcation", point_bifurcation, "add min det A/det Ae over beta and its beta");
+  point->add_option("--plot", point_plot, "PNG of the stress path, damage and plastic strain (gnuplot)");
 
   fs::path bif_file, bif_out;
   auto* bif = app.add_subcommand("bifurcation", "det A/det Ae against beta at the end of the [path]");
@@ -33,6 +34,10 @@ int main(int argc, char** argv) {
       const auto c = scene::load_point_case(point_file);
       verification::write_point_history(c, point_out, point_bifurcation);
       std::cout << "wrote " << point_out.string() << " (" << c.path.steps << " steps)\n";
+      if (!point_plot.empty()) {
+        verification::plot_point_history(point_out, point_plot, point_bifurcation);
+        std::cout << "wrote " << point_plot.string() << "\n";
+      }
     } else if (*bif) {
       const auto c = scene::load_point_case(bif_file);
       verification::write_end_state_bifurcation(c, bif_out);

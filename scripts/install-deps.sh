@@ -5,7 +5,7 @@ set -euo pipefail
 
 packages=(
   build-essential cmake pkg-config
-  libeigen3-dev
+  libeigen3-dev libboost-dev
   libdeal.ii-dev
   libhdf5-openmpi-dev libopenmpi-dev
   libgtest-dev libgmock-dev libbenchmark-dev

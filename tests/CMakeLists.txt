@@ -13,3 +13,14 @@ crushband_test(shared_material_tests
   shared_material/crushing_test.cpp
   shared_material/extremes_test.cpp)
 target_link_libraries(shared_material_tests PRIVATE shared_material Boost::headers)
+
+crushband_test(scene_tests scene/input_validation_test.cpp)
+target_link_libraries(scene_tests PRIVATE scene)
+
+crushband_test(verification_tests verification/material_point_driver_test.cpp)
+target_link_libraries(verification_tests PRIVATE verification)
+
+add_test(NAME e2e.point_cases
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/point_cases.sh $<TARGET_FILE:crushband>
+                 ${PROJECT_SOURCE_DIR}/cases/point)
+set_tests_properties(e2e.point_cases PROPERTIES LABELS e2e TIMEOUT 300)

@@ -8,6 +8,7 @@
 #include "crushband/material/damage.hpp"
 #include "crushband/material/root_finding.hpp"
 #include "crushband/scene/csv.hpp"
+#include "crushband/scene/gnuplot.hpp"
 
 namespace crushband::verification {
 
@@ -116,6 +117,23 @@ void write_point_history(const scene::PointCase& c, const std::filesystem::path&
     if (bifurcation) row.insert(row.end(), {r.min_ratio, r.min_beta * 180.0 / std::numbers::pi});
     csv.row(row);
   });
+}
+
+void plot_point_history(const std::filesystem::path& csv, const std::filesystem::path& png, bool bifurcation) {
+  using scene::PlotSeries;
+  std::vector<scene::Panel> panels{
+      {"Stress path", "axial strain −ε_{yy} [%]", "stress [MPa]", "",
+       {PlotSeries{csv, "eps_yy", "q", "q (von Mises)", -100, 1e-6},
+        PlotSeries{csv, "eps_yy", "p", "−p", -100, -1e-6},
+        PlotSeries{csv, "eps_yy", "pc", "−p_c", -100, -1e-6}}},
+      {"Damage and plastic strain", "axial strain −ε_{yy} [%]", "d", "ε_{acc}^p [%]",
+       {PlotSeries{csv, "eps_yy", "d", "d", -100, 1},
+        PlotSeries{csv, "eps_yy", "eps_acc_p", "ε_{acc}^p", -100, 100, true}}}};
+  if (bifurcation)
+    panels.push_back({"Localisation", "axial strain −ε_{yy} [%]", "min det A / det A^e", "band angle β [deg]",
+                      {PlotSeries{csv, "eps_yy", "min_det_ratio", "min det A/det A^e", -100, 1},
+                       PlotSeries{csv, "eps_yy", "beta_min_deg", "β of the minimum", -100, 1, true}}});
+  scene::write_figure(png, panels);
 }
 
 void write_end_state_bifurcation(const scene::PointCase& c, const std::filesystem::path& out) {

@@ -30,6 +30,8 @@ material::State run_point_path(const scene::PointCase& c, bool bifurcation,
 
 // The CSV of `crushband point` (columns in cases/README.md).
 void write_point_history(const scene::PointCase& c, const std::filesystem::path& out, bool bifurcation);
+// q, p and p_c against ε_yy (or the step), with d and ε_acc^p, from the CSV of write_point_history.
+void plot_point_history(const std::filesystem::path& csv, const std::filesystem::path& png, bool bifurcation);
 // β [deg] against det A/det Aᵉ at the end of the path (`crushband bifurcation`).
 void write_end_state_bifurcation(const scene::PointCase& c, const std::filesystem::path& out);
 

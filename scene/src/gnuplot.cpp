@@ -1,0 +1,59 @@
+#include "crushband/scene/gnuplot.hpp"
+
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+namespace crushband::scene {
+
+namespace {
+int column_index(const std::filesystem::path& csv, const std::string& name) {
+  std::ifstream in(csv);
+  std::string header, cell;
+  std::getline(in, header);
+  std::stringstream s(header);
+  for (int i = 1; std::getline(s, cell, ','); ++i)
+    if (cell == name) return i;
+  throw std::runtime_error(csv.string() + ": no column '" + name + "' to plot");
+}
+
+std::string quoted(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) out += (c == '"' ? std::string("\\\"") : std::string(1, c));
+  return out + "\"";
+}
+}  // namespace
+
+void write_figure(const std::filesystem::path& png, const std::vector<Panel>& panels, int width,
+                  int height_per_panel) {
+  std::filesystem::path script = png;
+  script.replace_extension(".gp");
+  std::ofstream gp(script);
+  gp << "set terminal pngcairo size " << width << "," << height_per_panel * panels.size()
+     << " enhanced font 'Sans,10'\n"
+     << "set output " << quoted(png.string()) << "\n"
+     << "set datafile separator ','\nset grid\nset key top left\n"
+     << "set multiplot layout " << panels.size() << ",1\n";
+  for (const Panel& p : panels) {
+    gp << "set title " << quoted(p.title) << "\nset xlabel " << quoted(p.xlabel) << "\nset ylabel "
+       << quoted(p.ylabel) << "\n";
+    if (!p.y2label.empty()) gp << "set y2label " << quoted(p.y2label) << "\nset y2tics\nset ytics nomirror\n";
+    else gp << "unset y2label\nunset y2tics\nset ytics mirror\n";
+    gp << "plot ";
+    for (std::size_t i = 0; i < p.series.size(); ++i) {
+      const PlotSeries& s = p.series[i];
+      gp << (i ? ", " : "") << quoted(s.csv.string()) << " every ::1 using ($" << column_index(s.csv, s.x) << "*"
+         << s.x_scale << "):($" << column_index(s.csv, s.y) << "*" << s.y_scale << ") with lines lw 2"
+         << (s.right_axis ? " axes x1y2" : "") << " title " << quoted(s.title);
+    }
+    gp << "\n";
+  }
+  gp << "unset multiplot\n";
+  gp.close();
+  const std::string command = "gnuplot " + quoted(script.string()) + " 2>&1";
+  if (std::system(command.c_str()) != 0)
+    throw std::runtime_error(script.string() + ": gnuplot failed (is gnuplot-nox installed?)");
+}
+
+}  // namespace crushband::scene
