@@ -49,3 +49,59 @@ TEST(Crushing, PreconsolidationIdentityAlongPlaneStrainTuffeau) {
     }
   }
 }
+
+namespace {
+// ε_yy at which d first exceeds 0 along a strain-driven plane-strain path (ε_xx = −0.3 ε_yy).
+double onset_strain(const Parameters& p, const ModelOptions& o, double confining) {
+  State s = initial_state(p, confining);
+  for (int i = 1; i <= 4000; ++i) {
+    const double eyy = -5e-6 * i;
+    s = local_step(p, o, s, diag(-0.3 * eyy, eyy, 0.0)).state;
+    if (s.damage > 0.0) return eyy;
+  }
+  return 0.0;
+}
+}  // namespace
+
+TEST(Readings, StressFreeReferenceDelaysOnsetWithConfinementAndInitialDoesNot) {
+  // MODEL.md §1/§9: J2 is the same under both references, I1 is not; from the pre-stressed state
+  // the onset ignores σ_c, from the stress-free state confinement delays it.
+  const Parameters p = preset_or_die("tuffeau");
+  ModelOptions initial, stress_free;
+  initial.driver = stress_free.driver = DamageDriver::total;
+  initial.strain_reference = StrainReference::initial;
+  stress_free.strain_reference = StrainReference::stress_free;
+  const double i1 = onset_strain(p, initial, -1e6), i4 = onset_strain(p, initial, -4e6);
+  const double s1 = onset_strain(p, stress_free, -1e6), s4 = onset_strain(p, stress_free, -4e6);
+  std::printf("onset eps_yy: initial %.4f%% / %.4f%%, stress_free %.4f%% / %.4f%% (sigma_c = -1 / -4 MPa)\n",
+              100 * i1, 100 * i4, 100 * s1, 100 * s4);
+  ASSERT_LT(i1, 0.0);
+  EXPECT_NEAR(i1, i4, 5e-6);  // the same step
+  EXPECT_LT(s1, i1);          // later (more negative) than from the pre-stressed state
+  EXPECT_LT(s4, s1);          // and later still at higher confinement
+}
+
+TEST(Readings, GatedDamageGrowsOnlyInPlasticSteps) {
+  const Parameters p = preset_or_die("tuffeau");
+  ModelOptions gated, total;
+  gated.driver = DamageDriver::gated;
+  total.driver = DamageDriver::total;
+  // From the pre-stressed state ε_eq passes κ0 well before yield (0.18 % against ≈ 0.5 %).
+  gated.strain_reference = total.strain_reference = StrainReference::initial;
+  State g = initial_state(p, -4e6), t = g;
+  bool total_damaged_first = false;
+  for (int i = 1; i <= 2000; ++i) {
+    const Tensor2 e = diag(1.5e-6 * i, -5e-6 * i, 0.0);
+    const State before = g;
+    g = local_step(p, gated, g, e).state;
+    t = local_step(p, total, t, e).state;
+    if (g.kappa > before.kappa) {
+      // the gate: the trial at d_n lay outside the yield surface
+      const Update trial_at_dn = update(p, mcc_only(), before, e, 0.0, false);
+      EXPECT_TRUE(trial_at_dn.state.plastic) << "step " << i;
+    }
+    if (t.damage > 0.0 && g.damage == 0.0) total_damaged_first = true;
+  }
+  EXPECT_TRUE(total_damaged_first);  // the readings differ on this path
+  EXPECT_GT(g.damage, 0.0);
+}
