@@ -35,9 +35,10 @@ void sweep(const Parameters& p, double confining, const char* label) {
         const Update u = local_step(p, o, s0, magnitude * dir, true);
         if (u.status != UpdateStatus::ok) continue;  // reported to the caller: allowed
         EXPECT_TRUE(finite(u)) << label << " " << to_string(driver) << " size " << magnitude;
-        if (u.state.plastic)
+        if (u.state.plastic) {
           EXPECT_LE(std::abs(yield_function(p, u.state.stress, u.state.pc)), 1e-10 * u.state.pc * u.state.pc)
               << label << " size " << magnitude;
+        }
         EXPECT_TRUE(std::isfinite(bifurcation_minimum(p, o, u.state).ratio) || u.state.damage == 1.0) << label;
       }
     }
