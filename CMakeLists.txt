@@ -27,6 +27,7 @@ find_package(Boost 1.74 REQUIRED)
 
 add_subdirectory(shared_material)
 add_subdirectory(scene)
+add_subdirectory(sph)
 add_subdirectory(verification)
 add_subdirectory(apps)
 

@@ -24,3 +24,6 @@ add_test(NAME e2e.point_cases
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/point_cases.sh $<TARGET_FILE:crushband>
                  ${PROJECT_SOURCE_DIR}/cases/point)
 set_tests_properties(e2e.point_cases PROPERTIES LABELS e2e TIMEOUT 300)
+
+crushband_test(sph_tests sph/kernel_test.cpp sph/neighbour_search_test.cpp)
+target_link_libraries(sph_tests PRIVATE sph Boost::headers)
