@@ -3,7 +3,8 @@ add_library(scene
   src/material_input.cpp
   src/point_case.cpp
   src/csv.cpp
-  src/gnuplot.cpp)
+  src/gnuplot.cpp
+  src/scene.cpp)
 add_library(crushband::scene ALIAS scene)
 target_include_directories(scene PUBLIC include)
 target_link_libraries(scene PUBLIC shared_material tomlplusplus::tomlplusplus)

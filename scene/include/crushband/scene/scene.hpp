@@ -1,0 +1,73 @@
+#pragma once
+// The scene both solvers read (cases/README.md, "Scenes"): geometry, material, loading, nonlocal
+// model, optional heterogeneity, and one section per solver for its discretisation.
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+
+#include "crushband/scene/material_input.hpp"
+
+namespace crushband::scene {
+
+struct Notch {
+  double height = 0.0;  // opening of the V at the surface [m]
+  double depth = 0.0;   // from the lateral surface to the tip [m]
+};
+
+struct Geometry {
+  double width = 0.0, height = 0.0;  // [m]
+  std::optional<Notch> notch;        // one V-notch on each side at mid-height
+};
+
+enum class PlatenContact { bonded, frictionless };
+
+struct Loading {
+  double confining = 0.0;     // σ_c [Pa], ≤ 0
+  double platen_speed = 0.0;  // [m/s], the laboratory speed before any time scaling
+  double final_strain = 0.0;  // γ_a at the end, > 0 (shortening)
+  PlatenContact contact = PlatenContact::bonded;
+};
+
+struct Heterogeneity {
+  double relative_sd = 0.0;  // SD of p_c0 over its mean
+  std::uint64_t seed = 0;
+};
+
+struct SphSettings {
+  double spacing = 0.0;        // Δ [m]
+  double kh = 1.5;             // h = k_h Δ
+  double courant = 0.1;        // C0 in Δt = C0 h / c_s
+  long boundary_layers = 0;    // dummy layers per platen, ≥ ⌈2 k_h⌉
+  double speed_scale = 1.0;    // platen speed multiplier (time scaling)
+  double density_scale = 1.0;  // mass/density multiplier (time scaling)
+  double output_interval = 0.0;  // γ_a between snapshots
+  double viscosity_alpha = 0.2, viscosity_beta = 0.4;  // Monaghan α_π, β_π
+  bool kernel_correction = false;  // gradient correction at free surfaces (MODEL.md §3)
+};
+
+struct FemSettings {
+  double element_size = 0.0;   // [m]
+  long degree_displacement = 2, degree_nonlocal = 1;
+  std::optional<double> neck_element_size;  // refinement between the notch tips
+  double initial_step = 0.0, min_step = 0.0;  // as increments of γ_a
+  double newton_tolerance = 1e-8;
+  long max_iterations = 25;
+  double viscous_time = 0.0;   // τ of the viscous damage regularisation [s]; 0: rate-independent
+};
+
+struct Scene {
+  std::filesystem::path file;
+  std::string name;  // default: the file's stem
+  Geometry geometry;
+  MaterialModel model;
+  Loading loading;
+  std::optional<Heterogeneity> heterogeneity;
+  std::optional<SphSettings> sph;
+  std::optional<FemSettings> fem;
+  std::string text;  // the file as read, stored with every output
+};
+
+Scene load_scene(const std::filesystem::path& file);
+
+}  // namespace crushband::scene

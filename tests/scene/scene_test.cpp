@@ -1,0 +1,67 @@
+// Scene files: the shipped default scene reads as MODEL.md §8 describes it; bad scenes give
+// errors naming file, key and range.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "crushband/scene/scene.hpp"
+
+using namespace crushband::scene;
+namespace fs = std::filesystem;
+
+namespace {
+fs::path write(const std::string& text) {
+  const fs::path file = fs::temp_directory_path() / "crushband_scene_test" / "scene.toml";
+  fs::create_directories(file.parent_path());
+  std::ofstream(file) << text;
+  return file;
+}
+
+std::string error_of(const std::string& text) {
+  try {
+    load_scene(write(text));
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "accepted:\n" << text;
+  return "";
+}
+
+const std::string base =
+    "[geometry]\nwidth = 0.01\nheight = 0.02\n[material]\npreset = \"tuffeau\"\n"
+    "[loading]\nconfining = -1e6\nplaten_speed = 1e-4\nfinal_strain = 0.02\n";
+}  // namespace
+
+TEST(Scene, DefaultSceneReadsAsTheModelDescribesIt) {
+  const Scene s = load_scene(fs::path(CRUSHBAND_SOURCE_DIR) / "cases" / "bentheim_notched.toml");
+  EXPECT_EQ(s.name, "bentheim_notched");
+  EXPECT_DOUBLE_EQ(s.geometry.width, 18.4e-3);
+  EXPECT_DOUBLE_EQ(s.geometry.height, 38.1e-3);
+  ASSERT_TRUE(s.geometry.notch);
+  EXPECT_DOUBLE_EQ(s.geometry.notch->depth, 2e-3);
+  EXPECT_EQ(s.model.parameters.pc0, -420e6);
+  EXPECT_EQ(s.model.damage.model, NonlocalModel::integral);
+  EXPECT_EQ(s.loading.confining, -250e6);
+  ASSERT_TRUE(s.sph);
+  EXPECT_EQ(s.sph->boundary_layers, 3);  // ⌈2 k_h⌉ at k_h = 1.5
+  ASSERT_TRUE(s.fem);
+  EXPECT_EQ(s.fem->degree_displacement, 2);
+  EXPECT_NE(s.text.find("[geometry]"), std::string::npos);
+}
+
+TEST(Scene, BadScenesAreRejectedWithTheKeyAndRange) {
+  auto has = [](const std::string& m, const std::string& part) {
+    EXPECT_NE(m.find(part), std::string::npos) << "'" << part << "' not in: " << m;
+  };
+  has(error_of(base), "needs a [sph] or a [fem]");
+  has(error_of(base + "[sph]\ndelta = 1e-3\nkh = 1.5\nboundary_layers = 2\n"), "sph.boundary_layers");
+  has(error_of(base + "[sph]\ndelta = 1e-3\nCO = 0.1\n"), "unknown key 'sph.CO'");
+  has(error_of(base + "[sph]\ndelta = -1e-3\n"), "sph.delta");
+  has(error_of(base + "[sph]\ndelta = 1e-3\n[geometry.notch]\nheight = 1e-3\ndepth = 6e-3\n"),
+      "geometry.notch.depth' = 0.006: must be in (0, 0.005)");
+  has(error_of(base + "[fem]\nelement_size = 1e-3\ndegree_displacement = 4\n"), "fem.degree_displacement");
+  has(error_of(base + "[fem]\nelement_size = 1e-3\ninitial_step = 1e-3\nmin_step = 1e-2\n"), "fem.min_step");
+  has(error_of(base + "[sph]\ndelta = 1e-3\n[heterogeneity]\nrelative_sd = 0.01\n"), "missing key 'heterogeneity.seed'");
+  has(error_of(base + "[sph]\ndelta = 1e-3\n[loading]\nx = 1\n"), "scene.toml:");
+}
