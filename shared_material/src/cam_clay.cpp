@@ -82,12 +82,10 @@ ReturnMappingResult return_mapping(const Parameters& p, const Tensor2& trial_str
   };
 
   ReturnMappingResult out;
-  bool local_ok = true;
   LocalSolution sol{};
   // Consistency residual F(Δφ) along R1 = R2 = 0, and its total derivative.
   auto consistency = [&](double dphi) {
     sol = solve_local(vartheta, p.M, p_tr, q_tr, bulk, shear, pc_star, dphi);
-    local_ok = local_ok && sol.ok;
     const Eigen::Matrix3d j = jacobian(sol, dphi);
     const double f = sol.q * sol.q / M2 + sol.p * (sol.p - sol.pc);
     const Eigen::Vector2d dx = -j.topLeftCorner<2, 2>().partialPivLu().solve(j.topRightCorner<2, 1>());
@@ -98,11 +96,11 @@ ReturnMappingResult return_mapping(const Parameters& p, const Tensor2& trial_str
   const double tolerance = 1e-14 * pc_star * pc_star;  // ~30× the rounding of F
   const RootResult root = find_root(consistency, 0.0, 0.0, INFINITY, tolerance, 200);
   out.iterations = root.iterations;
-  out.converged = root.converged && local_ok;
+  // find_root returns the last point it evaluated, so sol is the local solution at root.x.
+  out.converged = root.converged && sol.ok;
   if (!out.converged) return out;
 
   const double dphi = root.x;
-  sol = solve_local(vartheta, p.M, p_tr, q_tr, bulk, shear, pc_star, dphi);
   const double a = 1.0 + 6.0 * shear * dphi / M2;
   const Tensor2 n = s_norm > 0.0 ? Tensor2(s_tr / s_norm) : Tensor2::Zero();
   out.multiplier = dphi;
