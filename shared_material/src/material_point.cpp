@@ -33,6 +33,10 @@ Update update(const Parameters& p, const ModelOptions& o, const State& n, const 
   Update out;
   State& s = out.state;
   s = n;
+  if (!strain_new.allFinite() || !std::isfinite(nonlocal_equivalent_strain)) {
+    out.status = UpdateStatus::invalid_input;
+    return out;
+  }
   s.strain = strain_new;
   const Tensor2 dstrain = strain_new - n.strain;
   const double K0 = bulk_modulus(p), mu0 = shear_modulus(p);

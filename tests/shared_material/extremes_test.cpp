@@ -83,3 +83,12 @@ TEST(Extremes, PressureAndPreconsolidationNearZero) {
   p.pc0 = -1.0;  // a surface 1 Pa wide: every loading step is plastic
   sweep(p, -0.5, "pc0 = -1 Pa");
 }
+
+TEST(Extremes, NonFiniteInputIsReportedNotPropagated) {
+  const Parameters p = preset_or_die("tuffeau");
+  const State s0 = initial_state(p, -2.5e6);
+  Tensor2 bad = diag(1e-3, -2e-3, 0);
+  bad(0, 0) = std::nan("");
+  EXPECT_EQ(update(p, ModelOptions{}, s0, bad, 0.0, true).status, UpdateStatus::invalid_input);
+  EXPECT_EQ(update(p, ModelOptions{}, s0, diag(1e-3, -2e-3, 0), INFINITY, true).status, UpdateStatus::invalid_input);
+}

@@ -30,6 +30,11 @@ std::string at_step(const scene::PointCase& c, long step) {
   return c.file.string() + ": step " + std::to_string(step) + " of " + std::to_string(c.path.steps) + ": ";
 }
 
+std::string describe(const Update& u) {
+  if (u.status == material::UpdateStatus::invalid_input) return "non-finite strain or equivalent strain";
+  return "return mapping did not converge (" + std::to_string(u.iterations) + " iterations)";
+}
+
 // ε_yy and ε_zz = 0 prescribed; ε_xx such that σ_xx = σ_c, by safeguarded Newton with the
 // consistent tangent (including ∂σ/∂ε̄·∂ε_eq/∂ε_xx, since ε̄ is local here).
 Update plane_strain_step(const scene::PointCase& c, const State& s, double eps_yy, double guess, long step) {
@@ -51,9 +56,7 @@ Update plane_strain_step(const scene::PointCase& c, const State& s, double eps_y
   };
   const double tolerance = 1e-9 * std::abs(p.pc0);
   const auto root = material::find_root(residual, guess, -INFINITY, INFINITY, tolerance, 100);
-  if (u.status != material::UpdateStatus::ok)
-    throw PathFailure(at_step(c, step) + "return mapping did not converge (" + std::to_string(u.iterations) +
-                      " iterations)");
+  if (u.status != material::UpdateStatus::ok) throw PathFailure(at_step(c, step) + describe(u));
   if (!root.converged)
     throw PathFailure(at_step(c, step) + "lateral stress Newton did not converge in " +
                       std::to_string(root.iterations) + " iterations (sig_xx - confining = " +
@@ -91,9 +94,7 @@ State run_point_path(const scene::PointCase& c, bool bifurcation,
       const Tensor2 e = path.type == scene::PathType::isotropic ? Tensor2(load / 3.0 * Tensor2::Identity())
                                                                  : path.table[step - 1];
       u = local_update(c, s, e, false);
-      if (u.status != material::UpdateStatus::ok)
-        throw PathFailure(at_step(c, step) + "return mapping did not converge (" + std::to_string(u.iterations) +
-                          " iterations)");
+      if (u.status != material::UpdateStatus::ok) throw PathFailure(at_step(c, step) + describe(u));
     }
     s = u.state;
     record(step);

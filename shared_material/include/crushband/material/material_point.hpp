@@ -33,7 +33,8 @@ Tensor2 damage_driving_strain(const ModelOptions& o, const State& state_n, const
 double local_equivalent_strain(const Parameters& p, const ModelOptions& o, const State& state_n,
                                const Tensor2& strain_new);
 
-enum class UpdateStatus { ok, return_mapping_failed };
+// invalid_input: a non-finite strain or ε̄ (an unstable solver upstream); nothing is computed.
+enum class UpdateStatus { ok, return_mapping_failed, invalid_input };
 
 struct Update {
   State state;
