@@ -27,14 +27,19 @@ Lattice square(int nx, double delta) {
 bool interior(const Eigen::Vector2d& p, double lo, double hi) {
   return p.minCoeff() > lo && p.maxCoeff() < hi;
 }
+
+// A 30×30 lattice at Δ = 1 mm, k_h = 1.5, with its cell list.
+class Nonlocal : public ::testing::Test {
+ protected:
+  Nonlocal() : l(square(30, delta)), w(1.5 * delta) { cells.build(l.x, w.support()); }
+  const double delta = 1e-3;
+  Lattice l;
+  WendlandC2<2> w;
+  CellList<2> cells;
+};
 }  // namespace
 
-TEST(Nonlocal, NormalisedAverageKeepsConstantsAtFreeSurfaces) {
-  const double delta = 1e-3;
-  const Lattice l = square(30, delta);
-  const WendlandC2<2> w(1.5 * delta);
-  CellList<2> cells;
-  cells.build(l.x, w.support());
+TEST_F(Nonlocal, NormalisedAverageKeepsConstantsAtFreeSurfaces) {
   const std::vector<double> one(std::size_t(l.n), 2.5e-3);
   std::vector<double> normalised(std::size_t(l.n)), raw(std::size_t(l.n));
   integral_average<2>(w, cells, l.x, l.n, l.volume, one, true, normalised);
@@ -49,12 +54,7 @@ TEST(Nonlocal, NormalisedAverageKeepsConstantsAtFreeSurfaces) {
   EXPECT_LT(corner, 0.8 * edge);
 }
 
-TEST(Nonlocal, MorrisLaplacianOfLinearAndQuadraticFields) {
-  const double delta = 1e-3;
-  const Lattice l = square(30, delta);
-  const WendlandC2<2> w(1.5 * delta);
-  CellList<2> cells;
-  cells.build(l.x, w.support());
+TEST_F(Nonlocal, MorrisLaplacianOfLinearAndQuadraticFields) {
   std::vector<double> linear(std::size_t(l.n)), quadratic(std::size_t(l.n)), lap(std::size_t(l.n));
   for (int i = 0; i < l.n; ++i) {
     const double x = l.x(0, i), y = l.x(1, i);
