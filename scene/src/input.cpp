@@ -105,6 +105,10 @@ std::string TableReader::string(std::string_view key) {
 }
 
 std::string TableReader::choice(std::string_view key, std::initializer_list<std::string_view> allowed) {
+  return choice_of(key, std::span<const std::string_view>(allowed.begin(), allowed.size()));
+}
+
+std::string TableReader::choice_of(std::string_view key, std::span<const std::string_view> allowed) {
   std::string options;
   for (auto a : allowed) options += (options.empty() ? "\"" : ", \"") + std::string(a) + "\"";
   if (!has(key)) throw InputError(file_.string() + ": missing key '" + dotted(key) + "' (one of " + options + ")");

@@ -46,13 +46,6 @@ material::Parameters read_parameters(TableReader t, std::string& preset_name) {
   return p;
 }
 
-template <class E>
-E pick(const std::string& v, std::initializer_list<std::pair<std::string_view, E>> map) {
-  for (const auto& [name, value] : map)
-    if (v == name) return value;
-  return map.begin()->second;
-}
-
 }  // namespace
 
 MaterialModel read_material_model(TableReader& root) {
@@ -61,11 +54,10 @@ MaterialModel read_material_model(TableReader& root) {
   m.parameters = read_parameters(root.table("material"), m.preset);
 
   TableReader d = root.table("damage");
-  const std::string model = d.choice("model", {"none", "local", "integral", "gradient"}, "integral");
-  m.damage.model = pick<NonlocalModel>(model, {{"none", NonlocalModel::none},
-                                               {"local", NonlocalModel::local},
-                                               {"integral", NonlocalModel::integral},
-                                               {"gradient", NonlocalModel::gradient}});
+  m.damage.model = d.enumeration<NonlocalModel>("model", {{"integral", NonlocalModel::integral},
+                                                           {"none", NonlocalModel::none},
+                                                           {"local", NonlocalModel::local},
+                                                           {"gradient", NonlocalModel::gradient}});
   m.damage.length = d.optional_number("l", Range::positive());
   m.damage.length_over_spacing = d.optional_number("l_over_delta", Range::positive());
   if (m.damage.length && m.damage.length_over_spacing)
@@ -73,19 +65,15 @@ MaterialModel read_material_model(TableReader& root) {
   m.damage.normalise = d.boolean("normalise", true);
   auto& o = m.options;
   o.damage = m.damage.model != NonlocalModel::none;
-  o.driver = pick<material::DamageDriver>(d.choice("driver", {"plastic", "total", "gated"}, "plastic"),
-                                          {{"plastic", material::DamageDriver::plastic},
-                                           {"total", material::DamageDriver::total},
-                                           {"gated", material::DamageDriver::gated}});
-  o.strain_reference = pick<material::StrainReference>(
-      d.choice("strain_reference", {"stress_free", "initial"}, "stress_free"),
-      {{"stress_free", material::StrainReference::stress_free}, {"initial", material::StrainReference::initial}});
-  o.stress_form = pick<material::StressForm>(d.choice("stress_form", {"secant", "incremental"}, "secant"),
-                                             {{"secant", material::StressForm::secant},
-                                              {"incremental", material::StressForm::incremental}});
-  o.degradation = pick<material::Degradation>(d.choice("degradation", {"quadratic", "linear"}, "quadratic"),
-                                              {{"quadratic", material::Degradation::quadratic},
-                                               {"linear", material::Degradation::linear}});
+  using namespace material;
+  o.driver = d.enumeration<DamageDriver>(
+      "driver", {{"plastic", DamageDriver::plastic}, {"total", DamageDriver::total}, {"gated", DamageDriver::gated}});
+  o.strain_reference = d.enumeration<StrainReference>(
+      "strain_reference", {{"stress_free", StrainReference::stress_free}, {"initial", StrainReference::initial}});
+  o.stress_form = d.enumeration<StressForm>(
+      "stress_form", {{"secant", StressForm::secant}, {"incremental", StressForm::incremental}});
+  o.degradation = d.enumeration<Degradation>(
+      "degradation", {{"quadratic", Degradation::quadratic}, {"linear", Degradation::linear}});
   d.finish();
 
   TableReader pl = root.table("plasticity");

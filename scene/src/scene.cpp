@@ -27,8 +27,8 @@ Loading read_loading(TableReader t, double pc0) {
   l.confining = t.number("confining", Range::closed(pc0, 0.0));
   l.platen_speed = t.number("platen_speed", Range::positive());
   l.final_strain = t.number("final_strain", {0.0, 0.5, true, false});
-  l.contact = t.choice("contact", {"bonded", "frictionless"}, "bonded") == "bonded" ? PlatenContact::bonded
-                                                                                    : PlatenContact::frictionless;
+  l.contact = t.enumeration<PlatenContact>(
+      "contact", {{"bonded", PlatenContact::bonded}, {"frictionless", PlatenContact::frictionless}});
   t.finish();
   return l;
 }

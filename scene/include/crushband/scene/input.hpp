@@ -9,7 +9,10 @@
 #include <set>
 #include <stdexcept>
 #include <string>
+#include <span>
 #include <string_view>
+#include <utility>
+#include <vector>
 
 #include <toml++/toml.h>
 
@@ -52,6 +55,16 @@ class TableReader {
   std::string choice(std::string_view key, std::initializer_list<std::string_view> allowed);
   std::string choice(std::string_view key, std::initializer_list<std::string_view> allowed,
                      std::string_view fallback);
+  // One of the named values; the names are the allowed strings, the first pair is the default.
+  template <class E>
+  E enumeration(std::string_view key, std::initializer_list<std::pair<std::string_view, E>> named) {
+    std::vector<std::string_view> names;
+    for (const auto& [name, value] : named) names.push_back(name);
+    const std::string v = has(key) ? choice_of(key, names) : (read_.emplace(key), std::string(names.front()));
+    for (const auto& [name, value] : named)
+      if (v == name) return value;
+    return named.begin()->second;
+  }
   TableReader table(std::string_view key);
   void finish() const;
 
@@ -61,6 +74,7 @@ class TableReader {
 
  private:
   const toml::node* get(std::string_view key);
+  std::string choice_of(std::string_view key, std::span<const std::string_view> allowed);
   const toml::table* table_;
   std::filesystem::path file_;
   std::string prefix_;

@@ -69,16 +69,18 @@ class CellList {
   }
   std::size_t cell_index(const Vector& x) const { return linear(coordinates(x)); }
 
+  // The 3^dim cells around c that exist.
   template <class Fn>
   void visit_block(const std::array<long, dim>& c, Fn&& fn) const {
-    std::array<long, dim> o;
-    if constexpr (dim == 2) {
-      for (o[1] = std::max(0L, c[1] - 1); o[1] <= std::min(counts_[1] - 1, c[1] + 1); ++o[1])
-        for (o[0] = std::max(0L, c[0] - 1); o[0] <= std::min(counts_[0] - 1, c[0] + 1); ++o[0]) fn(linear(o));
-    } else {
-      for (o[2] = std::max(0L, c[2] - 1); o[2] <= std::min(counts_[2] - 1, c[2] + 1); ++o[2])
-        for (o[1] = std::max(0L, c[1] - 1); o[1] <= std::min(counts_[1] - 1, c[1] + 1); ++o[1])
-          for (o[0] = std::max(0L, c[0] - 1); o[0] <= std::min(counts_[0] - 1, c[0] + 1); ++o[0]) fn(linear(o));
+    constexpr int block = dim == 2 ? 9 : 27;
+    for (int k = 0; k < block; ++k) {
+      std::array<long, dim> o;
+      bool inside = true;
+      for (int d = 0, code = k; d < dim; ++d, code /= 3) {
+        o[d] = c[d] + code % 3 - 1;
+        inside = inside && o[d] >= 0 && o[d] < counts_[d];
+      }
+      if (inside) fn(linear(o));
     }
   }
 
