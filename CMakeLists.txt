@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(crushband VERSION 0.1.0 LANGUAGES CXX)
+project(crushband VERSION 0.1.0 LANGUAGES C CXX)
 
 if(NOT CMAKE_BUILD_TYPE)
   message(FATAL_ERROR "Set CMAKE_BUILD_TYPE (use a preset: cmake --preset release). "
@@ -24,6 +24,13 @@ find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(OpenMP REQUIRED)
 find_package(Boost 1.74 REQUIRED)
+# One HDF5 in the program: the OpenMPI build that Debian's deal.II links.
+set(HDF5_PREFER_PARALLEL ON)
+find_package(HDF5 REQUIRED COMPONENTS C)
+if(NOT HDF5_IS_PARALLEL)
+  message(FATAL_ERROR "Found a serial HDF5 (${HDF5_C_INCLUDE_DIRS}); install libhdf5-openmpi-dev")
+endif()
+find_package(MPI REQUIRED COMPONENTS C)
 
 add_subdirectory(shared_material)
 add_subdirectory(scene)

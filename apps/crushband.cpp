@@ -5,6 +5,9 @@
 
 #include "crushband/scene/input.hpp"
 #include "crushband/scene/point_case.hpp"
+#include "crushband/scene/scene.hpp"
+#include "crushband/sph/run.hpp"
+#include "crushband/sph/solver.hpp"
 #include "crushband/verification/material_point_driver.hpp"
 
 namespace fs = std::filesystem;
@@ -28,9 +31,48 @@ int main(int argc, char** argv) {
   bif->add_option("FILE", bif_file, "point file (TOML)")->required();
   bif->add_option("--out", bif_out, "CSV to write")->required();
 
+  fs::path run_file, run_out, run_resume;
+  long run_steps = -1;
+  bool run_no_figures = false;
+  auto* run = app.add_subcommand("run", "Run the SPH solver on a scene; writes curve.csv, particles.h5/.xdmf, figures");
+  run->add_option("SCENE", run_file, "scene file (TOML)");
+  run->add_option("--out", run_out, "output directory (default out/<scene name>)");
+  run->add_option("--resume", run_resume, "continue the interrupted run in this directory");
+  run->add_option("--steps", run_steps, "stop after this many steps (a short check of a scene)")->check(CLI::PositiveNumber);
+  run->add_flag("--no-figures", run_no_figures, "skip the gnuplot figures");
+
+  fs::path bench_file;
+  long bench_steps = 500;
+  auto* bench = app.add_subcommand("bench", "SPH particle-steps per second on 1 and 2 threads");
+  bench->add_option("SCENE", bench_file, "scene file (TOML)")->required();
+  bench->add_option("--steps", bench_steps, "timed steps per thread count")->check(CLI::PositiveNumber);
+
   CLI11_PARSE(app, argc, argv);
   try {
-    if (*point) {
+    if (*run) {
+      if (run_file.empty() == run_resume.empty()) throw scene::InputError("run: give either SCENE or --resume DIR");
+      const bool resume = !run_resume.empty();
+      const auto s = scene::load_scene(resume ? run_resume / "scene.toml" : run_file);
+      const fs::path out = resume ? run_resume : run_out.empty() ? fs::path("out") / s.name : run_out;
+      const auto r = sph::run(s, {out, resume, run_steps, !run_no_figures, CRUSHBAND_VERSION});
+      std::cout << (r.interrupted ? "interrupted" : "finished") << ": " << s.name << ", " << r.domain_particles
+                << " specimen + " << r.particles - r.domain_particles << " platen particles, " << r.steps
+                << " steps to gamma_a = " << 100.0 * r.final_strain << " %, " << r.wall_seconds << " s\n"
+                << "peak q_d = " << r.peak_differential_stress * 1e-6 << " MPa at gamma_a = " << 100.0 * r.strain_at_peak
+                << " %; largest Ekin/Wext at an output " << r.max_quasi_static << "\n"
+                << "wrote " << out.string() << "/{curve.csv, particles.h5, particles.xdmf, checkpoint.h5"
+                << (run_no_figures ? "" : ", force_strain.png, final_state.png") << "}\n";
+      if (r.interrupted) {
+        std::cout << "continue with: crushband run --resume " << out.string() << "\n";
+        return 130;
+      }
+    } else if (*bench) {
+      const auto s = scene::load_scene(bench_file);
+      const double one = sph::particle_steps_per_second(s, bench_steps, 1);
+      const double two = sph::particle_steps_per_second(s, bench_steps, 2);
+      std::cout << s.name << ": particle-steps/s: 1 thread " << one << ", 2 threads " << two << " (" << two / 2.0
+                << " per core; speed-up " << two / one << ")\n";
+    } else if (*point) {
       const auto c = scene::load_point_case(point_file);
       verification::write_point_history(c, point_out, point_bifurcation);
       std::cout << "wrote " << point_out.string() << " (" << c.path.steps << " steps)\n";
@@ -46,6 +88,9 @@ int main(int argc, char** argv) {
   } catch (const scene::InputError& e) {
     std::cerr << "crushband: input error: " << e.what() << "\n";
     return 2;
+  } catch (const sph::Instability& e) {
+    std::cerr << "crushband: unstable run stopped: " << e.what() << " (the outputs keep every row and snapshot written)\n";
+    return 4;
   } catch (const verification::PathFailure& e) {
     std::cerr << "crushband: stopped: " << e.what() << "\n";
     return 3;

@@ -1,6 +1,8 @@
-# The SPH solver (MODEL.md §3–4): kernel, neighbour search and specimen generation so far.
+# The SPH solver (MODEL.md §3–4): kernel, neighbour search, specimen, operators, solver and runs.
 add_library(sph
-  src/specimen.cpp)
+  src/specimen.cpp
+  src/solver.cpp
+  src/run.cpp)
 add_library(crushband::sph ALIAS sph)
 target_include_directories(sph PUBLIC include)
 target_link_libraries(sph PUBLIC scene shared_material Eigen3::Eigen OpenMP::OpenMP_CXX)

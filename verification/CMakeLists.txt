@@ -2,4 +2,4 @@ add_library(verification
   src/material_point_driver.cpp)
 add_library(crushband::verification ALIAS verification)
 target_include_directories(verification PUBLIC include)
-target_link_libraries(verification PUBLIC scene shared_material)
+target_link_libraries(verification PUBLIC sph scene shared_material)

@@ -2,6 +2,8 @@
 
 #include <cerrno>
 #include <cstring>
+#include <fstream>
+#include <sstream>
 #include <stdexcept>
 
 namespace crushband::scene {
@@ -13,6 +15,25 @@ CsvWriter::CsvWriter(const std::filesystem::path& file, std::vector<std::string>
   if (!out_) throw std::runtime_error(file.string() + ": cannot write: " + std::strerror(errno));
   for (std::size_t i = 0; i < columns.size(); ++i) std::fprintf(out_, i ? ",%s" : "%s", columns[i].c_str());
   std::fputc('\n', out_);
+  std::fflush(out_);
+}
+
+CsvWriter::CsvWriter(const std::filesystem::path& file, std::vector<std::string> columns, double keep_through)
+    : columns_(columns.size()), file_(file) {
+  std::string header;
+  for (std::size_t i = 0; i < columns.size(); ++i) header += (i ? "," : "") + columns[i];
+  std::ifstream in(file);
+  std::string line;
+  if (!std::getline(in, line) || line != header)
+    throw std::runtime_error(file.string() + ": cannot continue: missing, or not a file of columns " + header);
+  std::ostringstream kept;
+  kept << header << '\n';
+  while (std::getline(in, line))
+    if (!line.empty() && std::stod(line.substr(0, line.find(','))) <= keep_through) kept << line << '\n';
+  in.close();
+  out_ = std::fopen(file.string().c_str(), "w");
+  if (!out_) throw std::runtime_error(file.string() + ": cannot write: " + std::strerror(errno));
+  std::fputs(kept.str().c_str(), out_);
   std::fflush(out_);
 }
 

@@ -23,6 +23,12 @@ std::string quoted(const std::string& s) {
   for (char c : s) out += (c == '"' ? std::string("\\\"") : std::string(1, c));
   return out + "\"";
 }
+
+void run_gnuplot(const std::filesystem::path& script) {
+  const std::string command = "gnuplot " + quoted(script.string()) + " 2>&1";
+  if (std::system(command.c_str()) != 0)
+    throw std::runtime_error(script.string() + ": gnuplot failed (is gnuplot-nox installed?)");
+}
 }  // namespace
 
 void write_figure(const std::filesystem::path& png, const std::vector<Panel>& panels, int width,
@@ -51,9 +57,28 @@ void write_figure(const std::filesystem::path& png, const std::vector<Panel>& pa
   }
   gp << "unset multiplot\n";
   gp.close();
-  const std::string command = "gnuplot " + quoted(script.string()) + " 2>&1";
-  if (std::system(command.c_str()) != 0)
-    throw std::runtime_error(script.string() + ": gnuplot failed (is gnuplot-nox installed?)");
+  run_gnuplot(script);
+}
+
+void write_particle_maps(const std::filesystem::path& png, const std::filesystem::path& csv, const std::string& x,
+                         const std::string& y, const std::vector<MapPanel>& maps, double length_scale,
+                         const std::string& length_label, int width, int height) {
+  std::filesystem::path script = png;
+  script.replace_extension(".gp");
+  std::ofstream gp(script);
+  const int cx = column_index(csv, x), cy = column_index(csv, y);
+  gp << "set terminal pngcairo size " << width << "," << height << " enhanced font 'Sans,10'\n"
+     << "set output " << quoted(png.string()) << "\n"
+     << "set datafile separator ','\nset size ratio -1\nset palette rgb 33,13,10\nunset key\n"
+     << "set xlabel " << quoted(length_label) << "\nset ylabel " << quoted(length_label) << "\n"
+     << "set multiplot layout 1," << maps.size() << "\n";
+  for (const MapPanel& m : maps)
+    gp << "set title " << quoted(m.title) << "\nplot " << quoted(csv.string()) << " every ::1 using ($" << cx << "*"
+       << length_scale << "):($" << cy << "*" << length_scale << "):($" << column_index(csv, m.value) << "*"
+       << m.scale << ") with points pt 5 ps 0.5 palette\n";
+  gp << "unset multiplot\n";
+  gp.close();
+  run_gnuplot(script);
 }
 
 }  // namespace crushband::scene

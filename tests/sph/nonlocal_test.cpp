@@ -31,19 +31,21 @@ bool interior(const Eigen::Vector2d& p, double lo, double hi) {
 // A 30×30 lattice at Δ = 1 mm, k_h = 1.5, with its cell list.
 class Nonlocal : public ::testing::Test {
  protected:
-  Nonlocal() : l(square(30, delta)), w(1.5 * delta) { cells.build(l.x, w.support()); }
+  Nonlocal() : l(square(30, delta)), w(1.5 * delta) { neighbours.build(l.x, w.support());
+    neighbours.evaluate_kernel(l.x, w);
+  }
   const double delta = 1e-3;
   Lattice l;
   WendlandC2<2> w;
-  CellList<2> cells;
+  NeighbourList<2> neighbours;
 };
 }  // namespace
 
 TEST_F(Nonlocal, NormalisedAverageKeepsConstantsAtFreeSurfaces) {
   const std::vector<double> one(std::size_t(l.n), 2.5e-3);
   std::vector<double> normalised(std::size_t(l.n)), raw(std::size_t(l.n));
-  integral_average<2>(w, cells, l.x, l.n, l.volume, one, true, normalised);
-  integral_average<2>(w, cells, l.x, l.n, l.volume, one, false, raw);
+  integral_average<2>(w, neighbours, l.n, l.volume, one, true, normalised);
+  integral_average<2>(w, neighbours, l.n, l.volume, one, false, raw);
   for (int i = 0; i < l.n; ++i) EXPECT_NEAR(normalised[i], 2.5e-3, 1e-17);
   // Raw sum: the lattice sum Σ W V ≈ 1 in the interior (1.005 at k_h = 1.5), lower at an edge and
   // lower still at a corner, where the support is truncated: the free surface lowers ε̄.
@@ -62,10 +64,13 @@ TEST_F(Nonlocal, MorrisLaplacianOfLinearAndQuadraticFields) {
     quadratic[std::size_t(i)] = x * x + 2.0 * y * y;  // ∇² = 6
   }
   const double lo = 2 * w.support(), hi = 30 * delta - lo;
-  morris_laplacian<2>(w, cells, l.x, l.n, l.volume, linear, lap);
-  for (int i = 0; i < l.n; ++i)
-    if (interior(l.x.col(i), lo, hi)) EXPECT_NEAR(lap[std::size_t(i)], 0.0, 1e-9);
-  morris_laplacian<2>(w, cells, l.x, l.n, l.volume, quadratic, lap);
+  morris_laplacian<2>(neighbours, l.x, l.n, l.volume, linear, lap);
+  for (int i = 0; i < l.n; ++i) {
+    if (interior(l.x.col(i), lo, hi)) {
+      EXPECT_NEAR(lap[std::size_t(i)], 0.0, 1e-9);
+    }
+  }
+  morris_laplacian<2>(neighbours, l.x, l.n, l.volume, quadratic, lap);
   double worst = 0.0;
   for (int i = 0; i < l.n; ++i)
     if (interior(l.x.col(i), lo, hi)) worst = std::max(worst, std::abs(lap[std::size_t(i)] / 6.0 - 1.0));

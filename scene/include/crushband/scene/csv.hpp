@@ -13,6 +13,9 @@ namespace crushband::scene {
 class CsvWriter {
  public:
   CsvWriter(const std::filesystem::path& file, std::vector<std::string> columns);
+  // Continues an existing file with the same header, dropping rows whose first value exceeds
+  // keep_through (those written after the checkpoint a run resumes from).
+  CsvWriter(const std::filesystem::path& file, std::vector<std::string> columns, double keep_through);
   ~CsvWriter();
   CsvWriter(const CsvWriter&) = delete;
   CsvWriter& operator=(const CsvWriter&) = delete;

@@ -25,3 +25,17 @@ void write_figure(const std::filesystem::path& png, const std::vector<Panel>& pa
                   int height_per_panel = 420);
 
 }  // namespace crushband::scene
+
+namespace crushband::scene {
+
+// Maps of particle values, side by side: each panel colours the points (x, y) of the CSV by
+// one column, with equal axis scales.
+struct MapPanel {
+  std::string title, value;
+  double scale = 1.0;
+};
+void write_particle_maps(const std::filesystem::path& png, const std::filesystem::path& csv, const std::string& x,
+                         const std::string& y, const std::vector<MapPanel>& maps, double length_scale,
+                         const std::string& length_label, int width = 1200, int height = 900);
+
+}  // namespace crushband::scene

@@ -13,7 +13,7 @@ class WendlandC2 {
  public:
   using Vector = Eigen::Matrix<double, dim, 1>;
 
-  explicit WendlandC2(double h) : h_(h), factor_(normalisation(h)) {}
+  explicit WendlandC2(double h) : h_(h), inverse_h_(1.0 / h), factor_(normalisation(h)) {}
 
   double h() const { return h_; }
   double support() const { return 2.0 * h_; }
@@ -41,6 +41,18 @@ class WendlandC2 {
     return derivative(r) / r * xij;
   }
 
+  // W and ∇_iW_ij together, from one square root (the per-step pair pass).
+  double value_and_gradient(const Vector& xij, Vector& gradient) const {
+    const double r = xij.norm(), R = r * inverse_h_;
+    if (R >= 2.0 || r == 0.0) {
+      gradient.setZero();
+      return R >= 2.0 ? 0.0 : factor_;
+    }
+    const double t = 1.0 - 0.5 * R, t3 = t * t * t;
+    gradient = (-5.0 * factor_ * t3 * inverse_h_ * inverse_h_) * xij;  // (dW/dr)/r = −5φ t³/h²
+    return factor_ * t3 * t * (2.0 * R + 1.0);
+  }
+
   // A2 = ½∫x₁²W dV: 5h²/36 (2D), 2h²/15 (3D); Eq. 40.
   double second_moment() const { return (dim == 2 ? 5.0 / 36.0 : 2.0 / 15.0) * h_ * h_; }
 
@@ -48,7 +60,7 @@ class WendlandC2 {
   static double normalisation(double h) {
     return dim == 2 ? 7.0 / (4.0 * std::numbers::pi * h * h) : 21.0 / (16.0 * std::numbers::pi * h * h * h);
   }
-  double h_;
+  double h_, inverse_h_;
   double factor_;
 };
 

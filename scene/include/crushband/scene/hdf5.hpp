@@ -1,0 +1,38 @@
+#pragma once
+// HDF5 files of double arrays and string attributes, through the one HDF5 of the program (the
+// OpenMPI build that deal.II links). Used for particle snapshots and checkpoints.
+#include <cstdint>
+#include <filesystem>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace crushband::scene {
+
+class Hdf5File {
+ public:
+  enum class Mode { create, append, read };
+  Hdf5File(const std::filesystem::path& file, Mode mode);
+  ~Hdf5File();
+  Hdf5File(const Hdf5File&) = delete;
+  Hdf5File& operator=(const Hdf5File&) = delete;
+
+  // Row-major array of the given shape at `path` ("/group/name"); missing groups are created.
+  void write(const std::string& path, std::span<const double> data, const std::vector<std::size_t>& shape);
+  std::vector<double> read(const std::string& path) const;
+  bool exists(const std::string& path) const;
+  // String attribute on an object (a group or dataset path, "/" for the file).
+  void write_attribute(const std::string& object, const std::string& name, const std::string& value);
+  std::string read_attribute(const std::string& object, const std::string& name) const;
+  std::vector<std::string> children(const std::string& group) const;  // names, in creation order
+  void remove(const std::string& path);
+  void flush();
+  const std::filesystem::path& file() const { return file_; }
+
+ private:
+  void ensure_groups(const std::string& path);
+  std::int64_t id_ = -1;
+  std::filesystem::path file_;
+};
+
+}  // namespace crushband::scene

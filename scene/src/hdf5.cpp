@@ -1,0 +1,124 @@
+#include "crushband/scene/hdf5.hpp"
+
+#include <hdf5.h>
+
+#include <stdexcept>
+
+namespace crushband::scene {
+
+namespace {
+[[noreturn]] void fail(const std::filesystem::path& file, const std::string& what) {
+  throw std::runtime_error(file.string() + ": HDF5: " + what);
+}
+}  // namespace
+
+Hdf5File::Hdf5File(const std::filesystem::path& file, Mode mode) : file_(file) {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // errors become exceptions below
+  if (mode == Mode::create) {
+    if (file.has_parent_path()) std::filesystem::create_directories(file.parent_path());
+    // Creation order tracked so snapshots list in the order they were written.
+    const hid_t plist = H5Pcreate(H5P_FILE_CREATE);
+    H5Pset_link_creation_order(plist, H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED);
+    id_ = H5Fcreate(file.string().c_str(), H5F_ACC_TRUNC, plist, H5P_DEFAULT);
+    H5Pclose(plist);
+  } else {
+    id_ = H5Fopen(file.string().c_str(), mode == Mode::read ? H5F_ACC_RDONLY : H5F_ACC_RDWR, H5P_DEFAULT);
+  }
+  if (id_ < 0) fail(file, mode == Mode::create ? "cannot create" : "cannot open");
+}
+
+Hdf5File::~Hdf5File() {
+  if (id_ >= 0) H5Fclose(hid_t(id_));
+}
+
+void Hdf5File::ensure_groups(const std::string& path) {
+  for (std::size_t slash = path.find('/', 1); slash != std::string::npos; slash = path.find('/', slash + 1)) {
+    const std::string group = path.substr(0, slash);
+    if (H5Lexists(hid_t(id_), group.c_str(), H5P_DEFAULT) > 0) continue;
+    const hid_t plist = H5Pcreate(H5P_GROUP_CREATE);
+    H5Pset_link_creation_order(plist, H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED);
+    const hid_t g = H5Gcreate2(hid_t(id_), group.c_str(), H5P_DEFAULT, plist, H5P_DEFAULT);
+    H5Pclose(plist);
+    if (g < 0) fail(file_, "cannot create group " + group);
+    H5Gclose(g);
+  }
+}
+
+void Hdf5File::write(const std::string& path, std::span<const double> data, const std::vector<std::size_t>& shape) {
+  ensure_groups(path);
+  if (exists(path)) remove(path);
+  std::vector<hsize_t> dims(shape.begin(), shape.end());
+  const hid_t space = H5Screate_simple(int(dims.size()), dims.data(), nullptr);
+  const hid_t set = H5Dcreate2(hid_t(id_), path.c_str(), H5T_NATIVE_DOUBLE, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  const herr_t status = set < 0 ? -1 : H5Dwrite(set, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data());
+  if (set >= 0) H5Dclose(set);
+  H5Sclose(space);
+  if (status < 0) fail(file_, "cannot write " + path);
+}
+
+std::vector<double> Hdf5File::read(const std::string& path) const {
+  const hid_t set = H5Dopen2(hid_t(id_), path.c_str(), H5P_DEFAULT);
+  if (set < 0) fail(file_, "no dataset " + path);
+  const hid_t space = H5Dget_space(set);
+  std::vector<double> out(std::size_t(H5Sget_simple_extent_npoints(space)));
+  const herr_t status = H5Dread(set, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data());
+  H5Sclose(space);
+  H5Dclose(set);
+  if (status < 0) fail(file_, "cannot read " + path);
+  return out;
+}
+
+bool Hdf5File::exists(const std::string& path) const {
+  for (std::size_t slash = path.find('/', 1); slash != std::string::npos; slash = path.find('/', slash + 1))
+    if (H5Lexists(hid_t(id_), path.substr(0, slash).c_str(), H5P_DEFAULT) <= 0) return false;
+  return H5Lexists(hid_t(id_), path.c_str(), H5P_DEFAULT) > 0;
+}
+
+void Hdf5File::write_attribute(const std::string& object, const std::string& name, const std::string& value) {
+  if (object != "/") ensure_groups(object + "/");
+  const hid_t type = H5Tcopy(H5T_C_S1);
+  H5Tset_size(type, std::max<std::size_t>(1, value.size()));
+  const hid_t space = H5Screate(H5S_SCALAR);
+  if (H5Aexists_by_name(hid_t(id_), object.c_str(), name.c_str(), H5P_DEFAULT) > 0)
+    H5Adelete_by_name(hid_t(id_), object.c_str(), name.c_str(), H5P_DEFAULT);
+  const hid_t attribute =
+      H5Acreate_by_name(hid_t(id_), object.c_str(), name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  const herr_t status = attribute < 0 ? -1 : H5Awrite(attribute, type, value.data());
+  if (attribute >= 0) H5Aclose(attribute);
+  H5Sclose(space);
+  H5Tclose(type);
+  if (status < 0) fail(file_, "cannot write attribute " + object + ":" + name);
+}
+
+std::string Hdf5File::read_attribute(const std::string& object, const std::string& name) const {
+  const hid_t attribute = H5Aopen_by_name(hid_t(id_), object.c_str(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT);
+  if (attribute < 0) fail(file_, "no attribute " + object + ":" + name);
+  const hid_t type = H5Aget_type(attribute);
+  std::string value(H5Tget_size(type), '\0');
+  const herr_t status = H5Aread(attribute, type, value.data());
+  H5Tclose(type);
+  H5Aclose(attribute);
+  if (status < 0) fail(file_, "cannot read attribute " + object + ":" + name);
+  return value;
+}
+
+std::vector<std::string> Hdf5File::children(const std::string& group) const {
+  std::vector<std::string> names;
+  auto collect = [](hid_t, const char* name, const H5L_info_t*, void* out) -> herr_t {
+    static_cast<std::vector<std::string>*>(out)->emplace_back(name);
+    return 0;
+  };
+  hsize_t index = 0;
+  if (H5Literate_by_name(hid_t(id_), group.c_str(), H5_INDEX_CRT_ORDER, H5_ITER_INC, &index, collect, &names,
+                          H5P_DEFAULT) < 0)
+    fail(file_, "cannot list " + group);
+  return names;
+}
+
+void Hdf5File::remove(const std::string& path) {
+  if (H5Ldelete(hid_t(id_), path.c_str(), H5P_DEFAULT) < 0) fail(file_, "cannot remove " + path);
+}
+
+void Hdf5File::flush() { H5Fflush(hid_t(id_), H5F_SCOPE_GLOBAL); }
+
+}  // namespace crushband::scene

@@ -1,0 +1,108 @@
+#pragma once
+// The SPH solver of the plane-strain biaxial test (MODEL.md §3–4): one class whose step() runs
+// the phases of MODEL.md §3 in order. Particle data are kept as one array per quantity, domain
+// particles first, then the dummy platen particles. Per metre of out-of-plane thickness.
+#include <Eigen/Core>
+#include <filesystem>
+#include <stdexcept>
+#include <vector>
+
+#include "crushband/material/material_point.hpp"
+#include "crushband/scene/scene.hpp"
+#include "crushband/sph/kernel.hpp"
+#include "crushband/sph/neighbour_list.hpp"
+#include "crushband/sph/specimen.hpp"
+
+namespace crushband::sph {
+
+// A run that went unstable: the message names the step, the particle and the quantity.
+class Instability : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct Particles {
+  Positions<2> x, v, a;                            // all particles
+  std::vector<double> mass, rho, drho;             // all particles; dummies keep ρ
+  std::vector<ParticleKind> kind;
+  long domain = 0;                                 // particles [0, domain) are the specimen
+  std::vector<material::Tensor2> stress;           // all; dummies: extrapolated from the domain
+  std::vector<Eigen::Matrix2d> velocity_gradient;  // domain
+  std::vector<material::State> state;              // domain
+  std::vector<double> equivalent_strain;           // domain: local ε_eq of this step
+  std::vector<double> nonlocal_strain;             // domain: ε̄_eq of this step
+};
+
+// One row of the force curve (per metre of thickness; forces tension positive).
+struct Measures {
+  double axial_strain = 0.0;         // γ_a = platen displacement / initial height
+  double axial_force = 0.0;          // y-force of the top platen on the specimen (= W·mean σ_yy)
+  double bottom_force = 0.0;         // −y-force of the bottom platen on the specimen
+  double axial_stress = 0.0;         // F/W
+  double differential_stress = 0.0;  // q_d = σ_c − F/W, the paper's q
+  double von_mises = 0.0;            // particle-averaged von Mises q
+  double kinetic_energy = 0.0;
+  double external_work = 0.0;        // work of the platen load beyond the confinement
+  double internal_work = 0.0;        // ∫(σ − σ_c·1):ε̇ dV
+  double viscous_work = 0.0;         // kinetic energy removed by the artificial viscosity (≥ 0)
+  double quasi_static = 0.0;         // E_kin / W_ext (0 before any work)
+};
+
+class Solver {
+ public:
+  explicit Solver(const scene::Scene& scene);
+  Solver(const scene::Scene& scene, Specimen specimen);
+
+  void step();
+  bool finished() const { return axial_strain_ >= scene_.loading.final_strain * (1.0 - 1e-12); }
+  // Keeps the top platen where it is (a relaxation, or a specimen between fixed plates).
+  void hold_platens() { platen_velocity_ = 0.0; }
+
+  const scene::Scene& scene() const { return scene_; }
+  const Particles& particles() const { return p_; }
+  Positions<2>& velocities() { return p_.v; }  // initial velocity fields of oscillation studies
+  const Specimen& specimen() const { return specimen_; }
+  long step_count() const { return step_; }
+  double time() const { return time_; }
+  double time_step() const { return dt_; }
+  double wave_speed() const { return wave_speed_; }
+  double smoothing_length() const { return kernel_.h(); }
+  long steps_to_finish() const;
+  Measures measures() const;
+  // Smallest self weight 1 − l²S_i of the explicit gradient form over the domain: negative means
+  // ε̄ oscillates at the particle scale (MODEL.md §3, gradient form). 1 for other models.
+  double gradient_self_weight() const;
+
+  // Everything that determines the continuation, so a resumed run matches an uninterrupted one.
+  void write_checkpoint(const std::filesystem::path& file) const;
+  void read_checkpoint(const std::filesystem::path& file);
+
+ private:
+  void update_neighbours();
+  void extrapolate_to_dummies();
+  void velocity_gradient_and_continuity();
+  void update_material();
+  void nonlocal_equivalent_strain();
+  void momentum();
+  void integrate();
+
+  scene::Scene scene_;
+  material::Parameters parameters_;
+  material::ModelOptions options_;
+  Specimen specimen_;
+  WendlandC2<2> kernel_;
+  NeighbourList<2> neighbours_;
+  Particles p_;
+  double skin_ = 0.0, dt_ = 0.0, wave_speed_ = 0.0, gradient_length2_ = 0.0;
+  double platen_velocity_ = 0.0;  // top platen, y
+  long step_ = 0;
+  double time_ = 0.0, axial_strain_ = 0.0;
+  double external_work_ = 0.0, internal_work_ = 0.0, viscous_work_ = 0.0;
+  // Per-particle scratch of one step, summed in a fixed order (deterministic with threads).
+  std::vector<material::Tensor2> strain_new_;
+  std::vector<double> volume_;
+  std::vector<Eigen::Matrix2d> excess_;  // (σ − σ_c·1)/ρ², in-plane, every particle
+  std::vector<double> top_force_, bottom_force_, internal_power_, viscous_power_;
+};
+
+}  // namespace crushband::sph

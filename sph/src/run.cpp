@@ -1,0 +1,215 @@
+#include "crushband/sph/run.hpp"
+
+#include <omp.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+
+#include "crushband/scene/csv.hpp"
+#include "crushband/scene/gnuplot.hpp"
+#include "crushband/scene/particle_snapshots.hpp"
+#include "crushband/sph/solver.hpp"
+
+namespace crushband::sph {
+
+namespace {
+
+volatile std::sig_atomic_t interrupt_requested = 0;
+extern "C" void request_interrupt(int) { interrupt_requested = 1; }
+
+const std::vector<std::string> curve_columns = {
+    "step", "time", "axial_strain", "axial_force", "axial_stress", "differential_stress", "von_mises_q",
+    "bottom_force", "kinetic_energy", "external_work", "ekin_over_wext"};
+
+std::vector<double> curve_row(const Solver& s) {
+  const Measures m = s.measures();
+  return {double(s.step_count()), s.time(), m.axial_strain, m.axial_force, m.axial_stress, m.differential_stress,
+          m.von_mises, m.bottom_force, m.kinetic_energy, m.external_work, m.quasi_static};
+}
+
+// The fields of a snapshot, in reusable buffers (one per field, particle-major).
+class SnapshotFields {
+ public:
+  explicit SnapshotFields(std::size_t n) : position_(2 * n), velocity_(3 * n), stress_(6 * n), strain_(6 * n) {
+    for (auto* v : {&damage_, &kappa_, &pc_, &plastic_, &density_, &nonlocal_, &kind_}) v->assign(n, 0.0);
+  }
+  void write(scene::ParticleSnapshots& out, const Solver& s) {
+    const Particles& p = s.particles();
+    const std::size_t n = std::size_t(p.x.cols());
+    for (std::size_t i = 0; i < n; ++i) {
+      position_[2 * i] = p.x(0, Eigen::Index(i));
+      position_[2 * i + 1] = p.x(1, Eigen::Index(i));
+      velocity_[3 * i] = p.v(0, Eigen::Index(i));
+      velocity_[3 * i + 1] = p.v(1, Eigen::Index(i));
+      density_[i] = p.rho[i];
+      kind_[i] = double(p.kind[i]);
+      const bool domain = i < std::size_t(p.domain);
+      const material::State* st = domain ? &p.state[i] : nullptr;
+      for (int c = 0; c < 6; ++c) {
+        stress_[6 * i + std::size_t(c)] = p.stress[i](scene::tensor6_row[c], scene::tensor6_col[c]);
+        strain_[6 * i + std::size_t(c)] = domain ? st->strain(scene::tensor6_row[c], scene::tensor6_col[c]) : 0.0;
+      }
+      damage_[i] = domain ? st->damage : 0.0;
+      kappa_[i] = domain ? st->kappa : 0.0;
+      pc_[i] = domain ? st->pc : 0.0;
+      plastic_[i] = domain ? st->accumulated_plastic_strain : 0.0;
+      nonlocal_[i] = domain ? p.nonlocal_strain[i] : 0.0;
+    }
+    using scene::FieldType;
+    const scene::ParticleField fields[] = {
+        {"velocity", FieldType::vector, velocity_}, {"stress", FieldType::tensor6, stress_},
+        {"strain", FieldType::tensor6, strain_},    {"damage", FieldType::scalar, damage_},
+        {"kappa", FieldType::scalar, kappa_},       {"pc", FieldType::scalar, pc_},
+        {"eps_acc_p", FieldType::scalar, plastic_}, {"density", FieldType::scalar, density_},
+        {"nonlocal_eq_strain", FieldType::scalar, nonlocal_}, {"kind", FieldType::scalar, kind_}};
+    out.write(s.step_count(), s.time(), position_, fields);
+  }
+
+ private:
+  std::vector<double> position_, velocity_, stress_, strain_, damage_, kappa_, pc_, plastic_, density_, nonlocal_,
+      kind_;
+};
+
+void write_final_particles(const std::filesystem::path& file, const Solver& s) {
+  scene::CsvWriter csv(file, {"x", "y", "eps_acc_p", "damage", "pc", "kappa"});
+  const Particles& p = s.particles();
+  for (int i = 0; i < int(p.domain); ++i)
+    csv.row({p.x(0, i), p.x(1, i), p.state[i].accumulated_plastic_strain, p.state[i].damage, p.state[i].pc,
+             p.state[i].kappa});
+}
+
+void write_figures(const std::filesystem::path& dir, const std::string& name) {
+  const std::filesystem::path curve = dir / "curve.csv";
+  scene::write_figure(dir / "force_strain.png",
+                      {{name + ": differential stress against axial strain", "axial strain γ_a [%]", "stress [MPa]",
+                        "E_{kin}/W_{ext}",
+                        {{curve, "axial_strain", "differential_stress", "q_d = σ_c − F/W", 100.0, 1e-6},
+                         {curve, "axial_strain", "von_mises_q", "particle-averaged von Mises q", 100.0, 1e-6},
+                         {curve, "axial_strain", "ekin_over_wext", "E_{kin}/W_{ext}", 100.0, 1.0, true}}}});
+  scene::write_particle_maps(dir / "final_state.png", dir / "final_particles.csv", "x", "y",
+                             {{"accumulated plastic strain ε^p_{acc}", "eps_acc_p"}, {"damage d", "damage"}}, 1e3,
+                             "[mm]");
+}
+
+std::string duration(double seconds) {
+  char text[32];
+  const long s = long(seconds);
+  if (s >= 3600) std::snprintf(text, sizeof text, "%ldh%02ldm", s / 3600, s / 60 % 60);
+  else std::snprintf(text, sizeof text, "%ldm%02lds", s / 60, s % 60);
+  return text;
+}
+
+}  // namespace
+
+RunSummary run(const scene::Scene& scene, const RunOptions& o) {
+  using clock = std::chrono::steady_clock;
+  const auto start = clock::now();
+  std::filesystem::create_directories(o.out);
+  const std::filesystem::path checkpoint = o.out / "checkpoint.h5";
+  Solver solver(scene);
+  if (o.resume) solver.read_checkpoint(checkpoint);
+  else {
+    std::ofstream(o.out / "scene.toml") << scene.text;
+  }
+  const Particles& p = solver.particles();
+  RunSummary summary;
+  summary.particles = long(p.x.cols());
+  summary.domain_particles = p.domain;
+
+  if (const double w = solver.gradient_self_weight(); w < 0.0)
+    std::cerr << "crushband: warning: " << scene.file.string()
+              << ": gradient damage with this l gives a negative self weight 1 − l²S = " << w
+              << " in Eq. 33: ε̄ will oscillate at the particle scale (l² ≤ A2 = 5h²/36 keeps it positive)\n";
+
+  scene::CsvWriter curve = o.resume ? scene::CsvWriter(o.out / "curve.csv", curve_columns, double(solver.step_count()))
+                                    : scene::CsvWriter(o.out / "curve.csv", curve_columns);
+  scene::ParticleSnapshots snapshots =
+      o.resume ? scene::ParticleSnapshots(o.out / "particles.h5", solver.step_count())
+               : scene::ParticleSnapshots(o.out / "particles.h5", scene.text, o.version);
+  SnapshotFields fields(std::size_t(p.x.cols()));
+
+  const scene::SphSettings& sph = *scene.sph;
+  const long total = solver.step_count() + solver.steps_to_finish();
+  const long curve_every = std::max(1L, long(double(total) * sph.output_interval / scene.loading.final_strain / 20.0));
+  const long snapshot_every = std::max(1L, long(double(total) * sph.output_interval / scene.loading.final_strain));
+  if (!o.resume) {
+    curve.row(curve_row(solver));
+    fields.write(snapshots, solver);
+  }
+
+  auto record = [&](bool snapshot) {
+    const std::vector<double> row = curve_row(solver);
+    curve.row(row);
+    const Measures m = solver.measures();
+    if (m.differential_stress > summary.peak_differential_stress) {
+      summary.peak_differential_stress = m.differential_stress;
+      summary.strain_at_peak = m.axial_strain;
+    }
+    summary.max_quasi_static = std::max(summary.max_quasi_static, m.quasi_static);
+    if (snapshot) {
+      fields.write(snapshots, solver);
+      solver.write_checkpoint(checkpoint);
+    }
+  };
+
+  interrupt_requested = 0;
+  auto previous = std::signal(SIGINT, request_interrupt);
+  const bool terminal = isatty(STDERR_FILENO);
+  auto last_progress = clock::now();
+  const long first_step = solver.step_count();
+  try {
+    while (!solver.finished() && (o.max_steps < 0 || solver.step_count() - first_step < o.max_steps)) {
+      solver.step();
+      const long n = solver.step_count();
+      const bool snapshot = n % snapshot_every == 0;
+      if (snapshot || n % curve_every == 0) record(snapshot);
+      if (interrupt_requested) {
+        summary.interrupted = true;
+        break;
+      }
+      const auto now = clock::now();
+      if (now - last_progress > std::chrono::seconds(terminal ? 1 : 30)) {
+        last_progress = now;
+        const double elapsed = std::chrono::duration<double>(now - start).count();
+        const double rate = double(n - first_step) / elapsed;
+        const Measures m = solver.measures();
+        char line[200];
+        std::snprintf(line, sizeof line, "step %ld/%ld  γ_a %.4f %%  F %.4g N/m  Ekin/Wext %.2e  remaining %s", n,
+                      total, 100.0 * m.axial_strain, m.axial_force, m.quasi_static,
+                      duration(double(total - n) / rate).c_str());
+        std::cerr << (terminal ? "\r" : "") << line << (terminal ? "   " : "\n") << std::flush;
+      }
+    }
+  } catch (const Instability&) {
+    // Keep the state that went unstable for diagnosis; the checkpoint stays at the last good output.
+    fields.write(snapshots, solver);
+    std::signal(SIGINT, previous);
+    if (terminal) std::cerr << "\n";
+    throw;
+  }
+  std::signal(SIGINT, previous);
+  if (terminal) std::cerr << "\n";
+  record(true);
+  write_final_particles(o.out / "final_particles.csv", solver);
+  if (o.figures) write_figures(o.out, scene.name);
+  summary.steps = solver.step_count();
+  summary.final_strain = solver.measures().axial_strain;
+  summary.wall_seconds = std::chrono::duration<double>(clock::now() - start).count();
+  return summary;
+}
+
+double particle_steps_per_second(const scene::Scene& scene, long steps, int threads) {
+  omp_set_num_threads(threads);
+  Solver solver(scene);
+  for (int i = 0; i < 20; ++i) solver.step();
+  const auto start = std::chrono::steady_clock::now();
+  for (long i = 0; i < steps; ++i) solver.step();
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return double(steps) * double(solver.particles().x.cols()) / seconds;
+}
+
+}  // namespace crushband::sph
