@@ -26,5 +26,6 @@ add_test(NAME e2e.point_cases
                  ${PROJECT_SOURCE_DIR}/cases/point)
 set_tests_properties(e2e.point_cases PROPERTIES LABELS e2e TIMEOUT 300)
 
-crushband_test(sph_tests sph/kernel_test.cpp sph/neighbour_search_test.cpp sph/specimen_test.cpp sph/nonlocal_test.cpp)
+crushband_test(sph_tests sph/kernel_test.cpp sph/neighbour_search_test.cpp sph/specimen_test.cpp sph/nonlocal_test.cpp
+  sph/solver_test.cpp)
 target_link_libraries(sph_tests PRIVATE sph Boost::headers)

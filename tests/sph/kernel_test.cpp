@@ -73,3 +73,18 @@ TEST(Kernel, GradientMatchesCentralDifferences) {
   }
   EXPECT_EQ(w.gradient(Eigen::Vector3d::Zero()).norm(), 0.0);
 }
+
+// The per-step pair pass uses value_and_gradient; it must be the same kernel, and exactly odd in
+// x_ij (momentum conservation relies on ∇_jW_ji = −∇_iW_ij to the bit).
+TEST(Kernel, FusedValueAndGradientAgreeAndAreExactlyOdd) {
+  const WendlandC2<2> w(0.75e-3);
+  for (double r : {0.0, 1e-5, 3e-4, 0.75e-3, 1.2e-3, 1.4999e-3, 1.5e-3, 2e-3}) {
+    const Eigen::Vector2d x(r * 0.6, -r * 0.8);
+    Eigen::Vector2d g, g_minus;
+    const double v = w.value_and_gradient(x, g);
+    w.value_and_gradient(-x, g_minus);
+    EXPECT_NEAR(v, w.value(x.norm()), 1e-13 * w.value(0.0)) << r;
+    EXPECT_NEAR((g - w.gradient(x)).norm(), 0.0, 1e-12 * std::max(1.0, w.gradient(x).norm())) << r;
+    EXPECT_EQ(g_minus, -g) << r;
+  }
+}

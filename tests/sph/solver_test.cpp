@@ -1,0 +1,313 @@
+// The SPH solver (MODEL.md §3–4) on small specimens: invariants (rest under matching
+// confinement, energy, momentum, mirror symmetry), the elastic plane-strain stiffness, platen
+// force balance, localisation in the neck, resume, and the instability diagnostics.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <numbers>
+#include <random>
+
+#include "crushband/material/presets.hpp"
+#include "crushband/sph/solver.hpp"
+
+using namespace crushband;
+using sph::Solver;
+
+namespace {
+
+// A rectangular specimen of nx × ny particles of spacing Δ between bonded platens.
+scene::Scene block(const std::string& rock, double delta, long nx, long ny, double confining) {
+  scene::Scene s;
+  s.file = "test_scene.toml";
+  s.name = "test";
+  s.text = "test scene " + rock;
+  s.geometry.width = double(nx) * delta;
+  s.geometry.height = double(ny) * delta;
+  s.model.preset = rock;
+  s.model.parameters = *material::preset(rock);
+  s.loading = {confining, 1.0, 0.01, scene::PlatenContact::bonded};
+  scene::SphSettings sph;
+  sph.spacing = delta;
+  sph.boundary_layers = 3;
+  sph.output_interval = 0.001;
+  s.sph = sph;
+  return s;
+}
+
+// Elastic, no damage, no confinement: E = 1 GPa, ν = 0.25, ρ0 = 1000 kg/m³ (c_s = 1000 m/s).
+scene::Scene elastic_block(long nx, long ny) {
+  scene::Scene s = block("tuffeau", 1e-3, nx, ny, 0.0);
+  s.model.parameters.E = 1e9;
+  s.model.parameters.nu = 0.25;
+  s.model.parameters.rho0 = 1000.0;
+  s.model.options.plasticity = false;
+  s.model.options.damage = false;
+  s.model.damage.model = scene::NonlocalModel::none;
+  return s;
+}
+
+// The notched Bentheim specimen of the paper at Δ = 1 mm, platen at 2 m/s.
+scene::Scene coarse_bentheim(scene::NonlocalModel model) {
+  scene::Scene s = block("bentheim", 1e-3, 18, 38, -250e6);
+  s.geometry = {18.4e-3, 38.1e-3, scene::Notch{2e-3, 2e-3}};
+  s.model.damage.model = model;
+  s.loading.platen_speed = 2.0;
+  s.loading.final_strain = 0.016;
+  return s;
+}
+
+double max_speed(const Solver& s) {
+  double v = 0.0;
+  for (int i = 0; i < int(s.particles().domain); ++i) v = std::max(v, s.particles().v.col(i).norm());
+  return v;
+}
+
+double energy(const Solver& s) {
+  const sph::Measures m = s.measures();
+  return m.kinetic_energy + m.internal_work;
+}
+
+// Index of each domain particle's mirror image x → −x (the lattice is symmetric about x = 0).
+std::vector<int> mirror_partners(const sph::Particles& p, double delta) {
+  std::vector<int> partner(std::size_t(p.domain), -1);
+  for (int i = 0; i < int(p.domain); ++i)
+    for (int j = 0; j < int(p.domain); ++j)
+      if (std::abs(p.x(0, i) + p.x(0, j)) < 1e-6 * delta && std::abs(p.x(1, i) - p.x(1, j)) < 1e-6 * delta)
+        partner[std::size_t(i)] = j;
+  return partner;
+}
+
+}  // namespace
+
+TEST(Solver, TimeStepAndWaveSpeed) {
+  const Solver s(block("bentheim", 0.5e-3, 10, 20, -250e6));
+  const auto p = *material::preset("bentheim");
+  EXPECT_NEAR(s.wave_speed(), std::sqrt(p.E / p.rho0), 1e-12 * s.wave_speed());
+  EXPECT_NEAR(s.time_step(), 0.1 * 0.75e-3 / s.wave_speed(), 1e-20);  // Δt = C0 h / c_s
+}
+
+// σ = σ_c·1 under confinement σ_c between fixed plates stays at rest (MODEL.md §3): bonded and
+// frictionless, with damage and plasticity on and a V-notch (free surfaces of every orientation).
+TEST(Solver, PrestressedSpecimenUnderMatchingConfinementStaysAtRest) {
+  for (auto contact : {scene::PlatenContact::bonded, scene::PlatenContact::frictionless}) {
+    scene::Scene sc = block("bentheim", 0.5e-3, 12, 24, -250e6);
+    sc.geometry.notch = scene::Notch{2e-3, 1.5e-3};
+    sc.loading.contact = contact;
+    Solver s(sc);
+    s.hold_platens();
+    for (int k = 0; k < 2000; ++k) s.step();
+    EXPECT_LT(max_speed(s), 1e-6 * s.wave_speed());
+    EXPECT_NEAR(s.measures().differential_stress, 0.0, 1e-9 * 250e6);
+    std::printf("at rest after 2000 steps (%s): max |v| = %.3e m/s = %.3e c_s\n",
+                contact == scene::PlatenContact::bonded ? "bonded" : "frictionless", max_speed(s),
+                max_speed(s) / s.wave_speed());
+  }
+}
+
+// Frictionless platens, no confinement, elastic: uniaxial plane strain, F/W = −E/(1 − ν²)·γ_a.
+// The platen contact and the truncated kernel at the lateral edges are boundary layers of a few
+// particles, so the slope converges at first order in Δ/L (measured 18.7 %, 10.0 %, 5.0 % low at
+// 6×12, 12×24, 24×48 with the kernel correction): the test checks the order on 6×12 and 12×24
+// and that the Richardson extrapolation is E/(1 − ν²) to 2 %. Each run spans ≈ 50 periods;
+// the slope is fitted over the second half of the curve.
+TEST(Solver, ElasticPlaneStrainStiffnessConvergesAndPlatenForcesBalance) {
+  const double expected = -1e9 / (1.0 - 0.25 * 0.25);
+  std::vector<double> error;
+  for (long ny : {12L, 24L}) {
+    scene::Scene sc = elastic_block(ny / 2, ny);
+    sc.loading.contact = scene::PlatenContact::frictionless;
+    sc.sph->kernel_correction = true;
+    sc.loading.platen_speed = 0.01 * double(ny) / 20.0;
+    sc.loading.final_strain = 1e-3;
+    Solver s(sc);
+    // Least-squares slopes of the top and the bottom platen stress against γ_a.
+    double sx = 0, sxx = 0, st = 0, sxt = 0, sb = 0, sxb = 0;
+    int n = 0;
+    while (!s.finished()) {
+      s.step();
+      const sph::Measures m = s.measures();
+      if (m.axial_strain > 0.5e-3 && s.step_count() % 20 == 0) {
+        const double width = s.specimen().width;
+        sx += m.axial_strain, sxx += m.axial_strain * m.axial_strain, ++n;
+        st += m.axial_stress, sxt += m.axial_strain * m.axial_stress;
+        sb += m.bottom_force / width, sxb += m.axial_strain * m.bottom_force / width;
+      }
+    }
+    const double slope = (n * sxt - sx * st) / (n * sxx - sx * sx);
+    const double bottom = (n * sxb - sx * sb) / (n * sxx - sx * sx);
+    error.push_back(1.0 - slope / expected);
+    std::printf("%ld rows: slope %.5e against %.5e (%.2f %% low); bottom platen slope %.5e; Ekin/Wext %.2e\n", ny,
+                slope, expected, 100 * error.back(), bottom, s.measures().quasi_static);
+    EXPECT_NEAR(bottom / slope, 1.0, 1e-3);  // quasi-static: top and bottom platen forces agree
+  }
+  const double order = std::log2(error[0] / error[1]);
+  std::printf("observed order %.2f, Richardson slope %.4f of E/(1 - nu^2)\n", order, 1.0 - (2 * error[1] - error[0]));
+  EXPECT_NEAR(order, 1.0, 0.3);
+  EXPECT_NEAR(2 * error[1] - error[0], 0.0, 0.02);
+}
+
+// The free-free axial mode of a free body, v_y = v0 cos(π y/H): without viscosity E_kin + W_int
+// stays within 1 % over 10 periods; with viscosity the viscous work only grows and
+// E_kin + W_int + W_visc stays within 1 %. (Between fixed platens the extrapolated dummy stress
+// does work of its own: measured in the note, not asserted.)
+TEST(Solver, ElasticOscillationEnergy) {
+  for (bool viscous : {false, true}) {
+    scene::Scene sc = elastic_block(8, 24);
+    if (!viscous) sc.sph->viscosity_alpha = sc.sph->viscosity_beta = 0.0;
+    Solver s(sc, sph::generate_specimen(sc.geometry, sc.sph->spacing, 0));
+    const double H = s.specimen().height;
+    for (int i = 0; i < int(s.particles().domain); ++i)
+      s.velocities()(1, i) = 0.05 * std::cos(std::numbers::pi * s.particles().x(1, i) / H);
+    const double e0 = energy(s);
+    const long steps = long(10 * 2 * H / s.wave_speed() / s.time_step());
+    double worst = 0.0, previous_viscous = 0.0;
+    for (long k = 0; k < steps; ++k) {
+      s.step();
+      const sph::Measures m = s.measures();
+      worst = std::max(worst, std::abs(energy(s) + m.viscous_work - e0) / e0);
+      ASSERT_GE(m.viscous_work, previous_viscous) << "step " << k;
+      previous_viscous = m.viscous_work;
+    }
+    std::printf("%s: worst energy drift %.3e over %ld steps, viscous work %.3e of %.3e J/m\n",
+                viscous ? "viscous" : "inviscid", worst, steps, previous_viscous, e0);
+    EXPECT_LT(worst, 0.01);
+    if (viscous) {
+      EXPECT_GT(previous_viscous, 1e-4 * e0);
+    } else {
+      EXPECT_EQ(previous_viscous, 0.0);
+    }
+  }
+}
+
+// A free body (no platens) with random velocities: Σ m v is conserved to round-off, because
+// every pair force is antisymmetric to the bit.
+TEST(Solver, FreeBodyConservesLinearMomentum) {
+  scene::Scene sc = elastic_block(12, 12);
+  Solver s(sc, sph::generate_specimen(sc.geometry, sc.sph->spacing, 0));
+  std::mt19937_64 random(7);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  for (int i = 0; i < int(s.particles().domain); ++i)
+    s.velocities().col(i) = Eigen::Vector2d(normal(random), normal(random));
+  auto momentum = [&] {
+    Eigen::Vector2d p = Eigen::Vector2d::Zero();
+    for (int i = 0; i < int(s.particles().domain); ++i) p += s.particles().mass[i] * s.particles().v.col(i);
+    return p;
+  };
+  double scale = 0.0;
+  for (int i = 0; i < int(s.particles().domain); ++i) scale += s.particles().mass[i] * s.particles().v.col(i).norm();
+  const Eigen::Vector2d p0 = momentum();
+  for (int k = 0; k < 500; ++k) s.step();
+  EXPECT_LT((momentum() - p0).norm(), 1e-13 * scale);
+}
+
+// A left-right symmetric notched specimen stays symmetric through yield, up to γ_a = 1 % (damage
+// has not started there). Beyond, crushing softening amplifies the round-off of the neighbour-sum order (1e-17 m
+// at 1.0 %, 1e-6 m at 1.2 %): the symmetric solution is unstable there, which the test reports.
+TEST(Solver, SymmetricSceneStaysSymmetric) {
+  scene::Scene sc = coarse_bentheim(scene::NonlocalModel::integral);
+  sc.loading.final_strain = 0.010;
+  Solver s(sc);
+  const std::vector<int> partner = mirror_partners(s.particles(), 1e-3);
+  while (!s.finished()) s.step();
+  const sph::Particles& p = s.particles();
+  double position = 0.0, plastic = 0.0, largest = 0.0, damage = 0.0;
+  for (int i = 0; i < int(p.domain); ++i) {
+    const int j = partner[std::size_t(i)];
+    ASSERT_GE(j, 0);
+    position = std::max(position, std::abs(p.x(0, i) + p.x(0, j)) + std::abs(p.x(1, i) - p.x(1, j)));
+    plastic = std::max(plastic, std::abs(p.state[i].accumulated_plastic_strain - p.state[j].accumulated_plastic_strain));
+    largest = std::max(largest, p.state[i].accumulated_plastic_strain);
+    damage = std::max(damage, p.state[i].damage);
+  }
+  std::printf("mirror mismatch: position %.2e m, eps_acc^p %.2e of max %.3e, max d %.3e\n", position, plastic, largest,
+              damage);
+  EXPECT_GT(largest, 0.0);  // it did yield
+  EXPECT_LT(position, 1e-8 * sc.geometry.width);
+  EXPECT_LT(plastic, 1e-8 * largest);
+}
+
+// Under the default damage reading both nonlocal forms put the largest ε_acc^p in the neck: at
+// mid-height within the notch opening, and at most h outside the notch tips (measured: at the tips).
+TEST(Solver, IntegralAndGradientDamageLocaliseInTheNeck) {
+  for (auto model : {scene::NonlocalModel::integral, scene::NonlocalModel::gradient}) {
+    Solver s(coarse_bentheim(model));
+    while (!s.finished()) s.step();
+    const sph::Particles& p = s.particles();
+    int peak = 0;
+    for (int i = 0; i < int(p.domain); ++i)
+      if (p.state[i].accumulated_plastic_strain > p.state[peak].accumulated_plastic_strain) peak = i;
+    const double mid = 0.5 * s.specimen().height, half_neck = 0.5 * s.specimen().width - 2e-3;
+    std::printf("%s: max eps_acc^p %.4f at (%.2f, %.2f) mm, neck |y - %.2f| <= 1 mm, |x| <= %.2f mm\n",
+                std::string(scene::to_string(model)).c_str(), p.state[peak].accumulated_plastic_strain,
+                1e3 * p.x(0, peak), 1e3 * p.x(1, peak), 1e3 * mid, 1e3 * half_neck);
+    EXPECT_GT(p.state[peak].damage, 0.0);
+    EXPECT_LE(std::abs(p.x(1, peak) - mid), 1e-3 + 1e-9);
+    EXPECT_LE(std::abs(p.x(0, peak)), half_neck + s.smoothing_length());
+  }
+}
+
+// Interrupt after 300 steps, resume from the checkpoint, and the state after 500 steps is the
+// uninterrupted one to the bit (same threads).
+TEST(Solver, ResumeFromCheckpointReproducesTheUninterruptedRun) {
+  scene::Scene sc = coarse_bentheim(scene::NonlocalModel::integral);
+  sc.loading.platen_speed = 20.0;  // reach plasticity within a few hundred steps
+  Solver straight(sc), first(sc);
+  for (int k = 0; k < 500; ++k) straight.step();
+  for (int k = 0; k < 300; ++k) first.step();
+  const auto file = std::filesystem::temp_directory_path() / "crushband_resume_test.h5";
+  first.write_checkpoint(file);
+  Solver resumed(sc);
+  resumed.read_checkpoint(file);
+  for (int k = 0; k < 200; ++k) resumed.step();
+  std::filesystem::remove(file);
+  EXPECT_EQ(resumed.step_count(), straight.step_count());
+  EXPECT_EQ((resumed.particles().x - straight.particles().x).cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_EQ((resumed.particles().v - straight.particles().v).cwiseAbs().maxCoeff(), 0.0);
+  double plastic = 0.0;
+  for (int i = 0; i < int(straight.particles().domain); ++i) {
+    EXPECT_EQ(resumed.particles().state[i].accumulated_plastic_strain,
+              straight.particles().state[i].accumulated_plastic_strain);
+    plastic = std::max(plastic, straight.particles().state[i].accumulated_plastic_strain);
+  }
+  EXPECT_GT(plastic, 0.0);
+  EXPECT_EQ(resumed.measures().external_work, straight.measures().external_work);
+  scene::Scene other = sc;
+  other.text += " changed";
+  Solver wrong(other);
+  first.write_checkpoint(file);
+  EXPECT_THROW(wrong.read_checkpoint(file), std::runtime_error);
+  std::filesystem::remove(file);
+}
+
+TEST(Solver, NonFiniteVelocityStopsWithStepParticleAndQuantity) {
+  Solver s(elastic_block(6, 6));
+  s.velocities()(0, 4) = NAN;
+  try {
+    s.step();
+    FAIL() << "no instability reported";
+  } catch (const sph::Instability& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("step 0, particle"), std::string::npos) << what;
+    EXPECT_NE(what.find("non-finite"), std::string::npos) << what;
+  }
+}
+
+TEST(Solver, ParticleLeavingTheDomainStops) {
+  Solver s(elastic_block(6, 6));
+  s.velocities()(0, 3) = 1e7;  // 1.5 m in one step
+  try {
+    s.step();
+    FAIL() << "no instability reported";
+  } catch (const sph::Instability& e) {
+    EXPECT_NE(std::string(e.what()).find("particle 3 at"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("left the domain"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Solver, SceneWithoutSphSectionIsAnInputError) {
+  scene::Scene sc = elastic_block(4, 4);
+  sc.sph.reset();
+  EXPECT_THROW(Solver{sc}, scene::InputError);
+}
