@@ -8,6 +8,7 @@
 #include "crushband/scene/scene.hpp"
 #include "crushband/sph/run.hpp"
 #include "crushband/sph/solver.hpp"
+#include "crushband/verification/band_width.hpp"
 #include "crushband/verification/material_point_driver.hpp"
 
 namespace fs = std::filesystem;
@@ -47,6 +48,12 @@ int main(int argc, char** argv) {
   bench->add_option("SCENE", bench_file, "scene file (TOML)")->required();
   bench->add_option("--steps", bench_steps, "timed steps per thread count")->check(CLI::PositiveNumber);
 
+  fs::path band_dir;
+  std::vector<double> band_x = {-6e-3, 0.0, 6e-3};
+  auto* band = app.add_subcommand("bandwidth", "Gaussian FWHM of eps_acc^p across the band at the end of an SPH run");
+  band->add_option("DIR", band_dir, "output directory of crushband run")->required();
+  band->add_option("--x", band_x, "x of the vertical sections [m] (default -6e-3 0 6e-3)");
+
   CLI11_PARSE(app, argc, argv);
   try {
     if (*run) {
@@ -66,6 +73,14 @@ int main(int argc, char** argv) {
         std::cout << "continue with: crushband run --resume " << out.string() << "\n";
         return 130;
       }
+    } else if (*band) {
+      double sum = 0.0;
+      for (const auto& b : verification::band_widths_of_run(band_dir, band_x)) {
+        std::cout << "x = " << b.x * 1e3 << " mm: FWHM " << b.fit.fwhm * 1e3 << " mm, centre y = " << b.fit.centre * 1e3
+                  << " mm, peak eps_acc^p " << b.fit.amplitude << ", rms misfit " << b.fit.rms_misfit << "\n";
+        sum += b.fit.fwhm;
+      }
+      std::cout << "mean FWHM over " << band_x.size() << " sections: " << sum / double(band_x.size()) * 1e3 << " mm\n";
     } else if (*bench) {
       const auto s = scene::load_scene(bench_file);
       const double one = sph::particle_steps_per_second(s, bench_steps, 1);

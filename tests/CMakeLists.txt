@@ -18,7 +18,7 @@ crushband_test(scene_tests scene/input_validation_test.cpp scene/scene_test.cpp)
 target_compile_definitions(scene_tests PRIVATE CRUSHBAND_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(scene_tests PRIVATE scene)
 
-crushband_test(verification_tests verification/material_point_driver_test.cpp)
+crushband_test(verification_tests verification/material_point_driver_test.cpp verification/band_width_test.cpp)
 target_link_libraries(verification_tests PRIVATE verification)
 
 add_test(NAME e2e.point_cases
@@ -29,3 +29,7 @@ set_tests_properties(e2e.point_cases PROPERTIES LABELS e2e TIMEOUT 300)
 crushband_test(sph_tests sph/kernel_test.cpp sph/neighbour_search_test.cpp sph/specimen_test.cpp sph/nonlocal_test.cpp
   sph/solver_test.cpp)
 target_link_libraries(sph_tests PRIVATE sph Boost::headers)
+
+add_test(NAME e2e.sph_scenes
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/sph_scenes.sh $<TARGET_FILE:crushband> ${PROJECT_SOURCE_DIR}/cases)
+set_tests_properties(e2e.sph_scenes PROPERTIES LABELS e2e TIMEOUT 600)

@@ -1,5 +1,6 @@
 add_library(verification
-  src/material_point_driver.cpp)
+  src/material_point_driver.cpp
+  src/band_width.cpp)
 add_library(crushband::verification ALIAS verification)
 target_include_directories(verification PUBLIC include)
 target_link_libraries(verification PUBLIC sph scene shared_material)

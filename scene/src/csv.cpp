@@ -50,4 +50,22 @@ void CsvWriter::row(std::span<const double> values) {
   std::fflush(out_);
 }
 
+std::map<std::string, std::vector<double>> read_csv(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  std::string line, cell;
+  if (!std::getline(in, line)) throw std::runtime_error(file.string() + ": cannot read a CSV header");
+  std::vector<std::string> names;
+  for (std::stringstream header(line); std::getline(header, cell, ',');) names.push_back(cell);
+  std::map<std::string, std::vector<double>> columns;
+  for (long row = 2; std::getline(in, line); ++row) {
+    std::stringstream values(line);
+    for (const std::string& name : names) {
+      if (!std::getline(values, cell, ','))
+        throw std::runtime_error(file.string() + ": row " + std::to_string(row) + " has too few values");
+      columns[name].push_back(std::stod(cell));
+    }
+  }
+  return columns;
+}
+
 }  // namespace crushband::scene

@@ -3,6 +3,7 @@
 #include <omp.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
@@ -82,7 +83,8 @@ void write_final_particles(const std::filesystem::path& file, const Solver& s) {
              p.state[i].kappa});
 }
 
-void write_figures(const std::filesystem::path& dir, const std::string& name) {
+void write_figures(const std::filesystem::path& dir, std::string name) {
+  std::replace(name.begin(), name.end(), '_', ' ');  // '_' is a subscript in gnuplot's enhanced text
   const std::filesystem::path curve = dir / "curve.csv";
   scene::write_figure(dir / "force_strain.png",
                       {{name + ": differential stress against axial strain", "axial strain γ_a [%]", "stress [MPa]",

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <initializer_list>
+#include <map>
 #include <span>
 #include <string>
 #include <vector>
@@ -29,5 +30,8 @@ class CsvWriter {
   std::size_t columns_ = 0;
   std::filesystem::path file_;
 };
+
+// The numeric columns of a CSV file with a header, by name.
+std::map<std::string, std::vector<double>> read_csv(const std::filesystem::path& file);
 
 }  // namespace crushband::scene

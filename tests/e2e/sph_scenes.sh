@@ -1,0 +1,63 @@
+#!/usr/bin/env bash
+# End-to-end: `crushband run` on every shipped scene (a short run of each) writes the curve,
+# snapshots (HDF5 + XDMF) and, for the default scene, the figures; an interrupted run resumes
+# to the same state as an uninterrupted one; Ctrl-C leaves a checkpoint; bad scenes exit 2
+# naming the file and key.
+set -euo pipefail
+exe=$1 cases=$2 out=$(mktemp -d)
+trap 'rm -rf "$out"' EXIT
+header="step,time,axial_strain,axial_force,axial_stress,differential_stress,von_mises_q,bottom_force,kinetic_energy,external_work,ekin_over_wext"
+for f in "$cases"/*.toml; do
+  name=$(basename "$f" .toml)
+  figures=--no-figures
+  [ "$name" = bentheim_notched ] && figures=
+  "$exe" run "$f" --out "$out/$name" --steps 40 $figures > "$out/$name.log"
+  [ "$(head -1 "$out/$name/curve.csv")" = "$header" ] || { echo "$name: bad curve header"; exit 1; }
+  [ "$(tail -1 "$out/$name/curve.csv" | cut -d, -f1)" = 40 ] || { echo "$name: curve does not end at step 40"; exit 1; }
+  if grep -qiE "nan|inf" "$out/$name/curve.csv"; then echo "$name: non-finite values"; exit 1; fi
+  grep -q 'Format="HDF">particles.h5:/snapshots/step_000000040/stress' "$out/$name/particles.xdmf" \
+    || { echo "$name: no final snapshot in the XDMF"; exit 1; }
+  [ -s "$out/$name/checkpoint.h5" ] || { echo "$name: no checkpoint"; exit 1; }
+  echo "ok: $name ($(head -1 "$out/$name.log"))"
+done
+for png in force_strain final_state; do
+  [ -s "$out/bentheim_notched/$png.png" ] || { echo "no $png.png"; exit 1; }
+done
+
+# Resume: 60 + 40 steps equal 100 steps (same threads).
+scene=$cases/tuffeau_2p5_het1.toml
+"$exe" run "$scene" --out "$out/straight" --steps 100 --no-figures > /dev/null
+"$exe" run "$scene" --out "$out/parts" --steps 60 --no-figures > /dev/null
+"$exe" run --resume "$out/parts" --steps 40 --no-figures > /dev/null
+cmp "$out/straight/final_particles.csv" "$out/parts/final_particles.csv" || { echo "resume differs"; exit 1; }
+[ "$(tail -1 "$out/straight/curve.csv")" = "$(tail -1 "$out/parts/curve.csv")" ] || { echo "resumed curve differs"; exit 1; }
+echo "ok: resumed run matches the uninterrupted one"
+
+# Ctrl-C: exit 130 with a checkpoint that resumes.
+"$exe" run "$cases/bentheim_notched.toml" --out "$out/interrupted" --no-figures > "$out/interrupted.log" 2>&1 &
+pid=$!
+sleep 3
+kill -INT $pid
+set +e
+wait $pid
+rc=$?
+set -e
+[ "$rc" -eq 130 ] || { echo "interrupted run exited $rc"; cat "$out/interrupted.log"; exit 1; }
+grep -q "continue with: crushband run --resume" "$out/interrupted.log" || { echo "no resume hint"; exit 1; }
+"$exe" run --resume "$out/interrupted" --steps 5 --no-figures > /dev/null
+echo "ok: Ctrl-C wrote a checkpoint that resumes"
+
+# Bad scenes.
+check_bad() {  # file, expected message fragment
+  set +e
+  msg=$("$exe" run "$1" --out "$out/bad" --steps 1 2>&1)
+  rc=$?
+  set -e
+  [ "$rc" -eq 2 ] || { echo "bad scene $1 exited $rc: $msg"; exit 1; }
+  echo "$msg" | grep -qF "$2" || { echo "unclear error: $msg"; exit 1; }
+  echo "ok: rejected ($msg)"
+}
+sed 's/^kh = 1.5/kh = 5.0/' "$cases/bentheim_notched.toml" > "$out/bad_kh.toml"
+check_bad "$out/bad_kh.toml" "bad_kh.toml: key 'sph.kh' = 5"
+awk '/^\[sph\]/ {skip = 1} /^\[fem\]/ {skip = 0} !skip' "$cases/bentheim_notched.toml" > "$out/no_sph.toml"
+check_bad "$out/no_sph.toml" "no_sph.toml: the SPH solver needs a [sph] section"

@@ -1,0 +1,45 @@
+// Band width (MODEL.md §7): the Gaussian fit recovers a known profile, and kernel sampling of a
+// particle field that is a Gaussian band recovers its FWHM to the smoothing the kernel adds.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "crushband/verification/band_width.hpp"
+
+using namespace crushband::verification;
+
+TEST(BandWidth, GaussianFitRecoversAKnownProfile) {
+  std::vector<double> s, f;
+  for (int k = 0; k <= 160; ++k) {
+    s.push_back(k * 0.25e-3);
+    const double z = (s.back() - 19.3e-3) / 0.4e-3;
+    f.push_back(0.05 * std::exp(-0.5 * z * z) + 1e-4 * std::sin(1e4 * s.back()));  // small ripple
+  }
+  const GaussianFit g = fit_gaussian(s, f);
+  EXPECT_NEAR(g.centre, 19.3e-3, 1e-6);
+  EXPECT_NEAR(g.sigma, 0.4e-3, 0.01 * 0.4e-3);
+  EXPECT_NEAR(g.amplitude, 0.05, 1e-3);
+  EXPECT_NEAR(g.fwhm, 2.0 * std::sqrt(2.0 * std::log(2.0)) * g.sigma, 1e-15);
+  EXPECT_LT(g.rms_misfit, 0.01);
+}
+
+// Particles on a lattice of spacing Δ carrying a Gaussian band of σ_b in y: interpolation with
+// a kernel of second moment A2 = 5h²/36 widens the band to σ² ≈ σ_b² + 2·A2 (variances add).
+TEST(BandWidth, KernelSamplingOfABandAddsTheKernelVariance) {
+  const double delta = 0.5e-3, h = 0.75e-3, sigma_b = 1.0e-3;
+  std::vector<double> x, y, v;
+  for (int i = -20; i <= 20; ++i)
+    for (int j = 0; j < 80; ++j) {
+      x.push_back(i * delta);
+      y.push_back((j + 0.5) * delta);
+      const double z = (y.back() - 20e-3) / sigma_b;
+      v.push_back(std::exp(-0.5 * z * z));
+    }
+  std::vector<double> s;
+  for (int k = 0; k <= 160; ++k) s.push_back(k * 0.25e-3);
+  const GaussianFit g = fit_gaussian(s, sample_vertical_line(x, y, v, h, -3e-3, s));
+  const double expected = std::sqrt(sigma_b * sigma_b + 2.0 * 5.0 * h * h / 36.0);
+  EXPECT_NEAR(g.sigma, expected, 0.02 * expected);
+  EXPECT_NEAR(g.centre, 20e-3, 1e-6);
+}

@@ -1,0 +1,34 @@
+#pragma once
+// Band width (MODEL.md §7): ε_acc^p sampled along a vertical line across a horizontal band by
+// kernel interpolation, a Gaussian a·exp(−(s − s0)²/(2σ²)) fitted to it, w = 2√(2 ln 2)·σ.
+#include <filesystem>
+#include <span>
+#include <vector>
+
+namespace crushband::verification {
+
+struct GaussianFit {
+  double amplitude = 0.0, centre = 0.0, sigma = 0.0;
+  double fwhm = 0.0;      // 2√(2 ln 2)·σ
+  double rms_misfit = 0.0;  // of the fit, relative to the amplitude
+};
+
+// Least squares (Levenberg–Marquardt) from the sample maximum and its half-width.
+GaussianFit fit_gaussian(std::span<const double> s, std::span<const double> f);
+
+// Shepard-normalised Wendland C2 interpolation of particle values (x, y, value) at the points
+// (x0, s_k), s_k spaced `step` over [s_min, s_max].
+std::vector<double> sample_vertical_line(std::span<const double> x, std::span<const double> y,
+                                         std::span<const double> value, double h, double x0,
+                                         std::span<const double> s);
+
+struct BandSection {
+  double x = 0.0;
+  GaussianFit fit;
+};
+
+// The band across the vertical lines x ∈ xs at the end of an SPH run in `run_dir` (its
+// scene.toml and final_particles.csv), sampled every Δ/4 over the specimen height with h = k_h Δ.
+std::vector<BandSection> band_widths_of_run(const std::filesystem::path& run_dir, std::span<const double> xs);
+
+}  // namespace crushband::verification
