@@ -60,15 +60,19 @@ int main(int argc, char** argv) {
       if (run_file.empty() == run_resume.empty()) throw scene::InputError("run: give either SCENE or --resume DIR");
       const bool resume = !run_resume.empty();
       const auto s = scene::load_scene(resume ? run_resume / "scene.toml" : run_file);
-      const fs::path out = resume ? run_resume : run_out.empty() ? fs::path("out") / s.name : run_out;
-      const auto r = sph::run(s, {out, resume, run_steps, !run_no_figures, CRUSHBAND_VERSION});
+      const fs::path out = resume                    ? run_resume
+                           : !run_out.empty()        ? run_out
+                           : !s.output.directory.empty() ? s.output.directory
+                                                     : fs::path("out") / s.name;
+      const bool figures = s.output.figures && !run_no_figures;
+      const auto r = sph::run(s, {out, resume, run_steps, figures, CRUSHBAND_VERSION});
       std::cout << (r.interrupted ? "interrupted" : "finished") << ": " << s.name << ", " << r.domain_particles
                 << " specimen + " << r.particles - r.domain_particles << " platen particles, " << r.steps
                 << " steps to gamma_a = " << 100.0 * r.final_strain << " %, " << r.wall_seconds << " s\n"
                 << "peak q_d = " << r.peak_differential_stress * 1e-6 << " MPa at gamma_a = " << 100.0 * r.strain_at_peak
                 << " %; largest Ekin/Wext at an output " << r.max_quasi_static << "\n"
                 << "wrote " << out.string() << "/{curve.csv, particles.h5, particles.xdmf, checkpoint.h5"
-                << (run_no_figures ? "" : ", force_strain.png, final_state.png") << "}\n";
+                << (figures ? ", force_strain.png, final_state.png" : "") << "}\n";
       if (r.interrupted) {
         std::cout << "continue with: crushband run --resume " << out.string() << "\n";
         return 130;

@@ -74,6 +74,14 @@ FemSettings read_fem(TableReader t, const Loading& loading) {
   return f;
 }
 
+OutputSettings read_output(TableReader t) {
+  OutputSettings o;
+  if (t.has("directory")) o.directory = t.string("directory");
+  o.figures = t.boolean("figures", true);
+  t.finish();
+  return o;
+}
+
 }  // namespace
 
 Scene load_scene(const std::filesystem::path& file) {
@@ -96,6 +104,7 @@ Scene load_scene(const std::filesystem::path& file) {
   if (root.has("heterogeneity")) s.heterogeneity = read_heterogeneity(root.table("heterogeneity"));
   if (root.has("sph")) s.sph = read_sph(root.table("sph"), s.loading);
   if (root.has("fem")) s.fem = read_fem(root.table("fem"), s.loading);
+  if (root.has("output")) s.output = read_output(root.table("output"));
   if (!s.sph && !s.fem) throw InputError(file.string() + ": a scene needs a [sph] or a [fem] section (or both)");
   root.finish();
   return s;

@@ -61,3 +61,12 @@ sed 's/^kh = 1.5/kh = 5.0/' "$cases/bentheim_notched.toml" > "$out/bad_kh.toml"
 check_bad "$out/bad_kh.toml" "bad_kh.toml: key 'sph.kh' = 5"
 awk '/^\[sph\]/ {skip = 1} /^\[fem\]/ {skip = 0} !skip' "$cases/bentheim_notched.toml" > "$out/no_sph.toml"
 check_bad "$out/no_sph.toml" "no_sph.toml: the SPH solver needs a [sph] section"
+
+# Gradient damage with l = 3Δ: the explicit Eq. 33 gets a negative self weight, and the run says so.
+sed -e 's/^model = "integral"/model = "gradient"\nl_over_delta = 3.0/' "$cases/bentheim_notched.toml" > "$out/gradient_l3.toml"
+"$exe" run "$out/gradient_l3.toml" --out "$out/gradient_l3" --steps 2 --no-figures 2> "$out/gradient_l3.err" > /dev/null
+grep -q "negative self weight" "$out/gradient_l3.err" || { echo "no l/delta warning"; cat "$out/gradient_l3.err"; exit 1; }
+sed -e 's/^model = "integral"/model = "gradient"/' "$cases/bentheim_notched.toml" > "$out/gradient_a2.toml"
+"$exe" run "$out/gradient_a2.toml" --out "$out/gradient_a2" --steps 2 --no-figures 2> "$out/gradient_a2.err" > /dev/null
+if grep -q "negative self weight" "$out/gradient_a2.err"; then echo "warning at the default l^2 = A2"; exit 1; fi
+echo "ok: l/delta warning for l = 3 delta, none at l^2 = A2"

@@ -64,4 +64,15 @@ TEST(Scene, BadScenesAreRejectedWithTheKeyAndRange) {
   has(error_of(base + "[fem]\nelement_size = 1e-3\ninitial_step = 1e-3\nmin_step = 1e-2\n"), "fem.min_step");
   has(error_of(base + "[sph]\ndelta = 1e-3\n[heterogeneity]\nrelative_sd = 0.01\n"), "missing key 'heterogeneity.seed'");
   has(error_of(base + "[sph]\ndelta = 1e-3\n[loading]\nx = 1\n"), "scene.toml:");
+  has(error_of(base + "[sph]\ndelta = 1e-3\n[output]\nfigures = 3\n"), "output.figures");
+  has(error_of(base + "[sph]\ndelta = 1e-3\n[output]\nformat = \"vtk\"\n"), "unknown key 'output.format'");
+}
+
+TEST(Scene, OutputTable) {
+  const Scene plain = load_scene(write(base + "[sph]\ndelta = 1e-3\n"));
+  EXPECT_TRUE(plain.output.directory.empty());
+  EXPECT_TRUE(plain.output.figures);
+  const Scene s = load_scene(write(base + "[sph]\ndelta = 1e-3\n[output]\ndirectory = \"runs/a\"\nfigures = false\n"));
+  EXPECT_EQ(s.output.directory, "runs/a");
+  EXPECT_FALSE(s.output.figures);
 }

@@ -56,6 +56,11 @@ struct FemSettings {
   double viscous_time = 0.0;   // τ of the viscous damage regularisation [s]; 0: rate-independent
 };
 
+struct OutputSettings {
+  std::filesystem::path directory;  // empty: out/<name>
+  bool figures = true;
+};
+
 struct Scene {
   std::filesystem::path file;
   std::string name;  // default: the file's stem
@@ -65,6 +70,7 @@ struct Scene {
   std::optional<Heterogeneity> heterogeneity;
   std::optional<SphSettings> sph;
   std::optional<FemSettings> fem;
+  OutputSettings output;
   std::string text;  // the file as read, stored with every output
 };
 
