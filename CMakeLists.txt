@@ -31,10 +31,13 @@ if(NOT HDF5_IS_PARALLEL)
   message(FATAL_ERROR "Found a serial HDF5 (${HDF5_C_INCLUDE_DIRS}); install libhdf5-openmpi-dev")
 endif()
 find_package(MPI REQUIRED COMPONENTS C)
+find_package(deal.II 9.4 REQUIRED HINTS /usr/share/cmake/deal.II)
+include(${DEAL_II_TARGET_CONFIG})  # the imported targets deal.ii / deal.ii.g with their dependencies
 
 add_subdirectory(shared_material)
 add_subdirectory(scene)
 add_subdirectory(sph)
+add_subdirectory(fem_reference)
 add_subdirectory(verification)
 add_subdirectory(apps)
 

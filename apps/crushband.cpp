@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <iostream>
 
+#include "crushband/fem/gradient_damage.hpp"
 #include "crushband/scene/input.hpp"
 #include "crushband/scene/point_case.hpp"
 #include "crushband/scene/scene.hpp"
@@ -48,6 +49,15 @@ int main(int argc, char** argv) {
   bench->add_option("SCENE", bench_file, "scene file (TOML)")->required();
   bench->add_option("--steps", bench_steps, "timed steps per thread count")->check(CLI::PositiveNumber);
 
+  fs::path fem_file, fem_out;
+  bool fem_no_figures = false;
+  int fem_threads = 0;
+  auto* fem = app.add_subcommand("fem", "Run the deal.II gradient-damage reference on a scene's [fem] section");
+  fem->add_option("SCENE", fem_file, "scene file (TOML)")->required();
+  fem->add_option("--out", fem_out, "output directory (default out/<scene name>_fem)");
+  fem->add_option("--threads", fem_threads, "assembly threads (default: all)");
+  fem->add_flag("--no-figures", fem_no_figures, "skip the gnuplot figures");
+
   fs::path band_dir;
   std::vector<double> band_x = {-6e-3, 0.0, 6e-3};
   auto* band = app.add_subcommand("bandwidth", "Gaussian FWHM of eps_acc^p across the band at the end of an SPH run");
@@ -76,6 +86,24 @@ int main(int argc, char** argv) {
       if (r.interrupted) {
         std::cout << "continue with: crushband run --resume " << out.string() << "\n";
         return 130;
+      }
+    } else if (*fem) {
+      const auto s = scene::load_scene(fem_file);
+      const fs::path out = !fem_out.empty()               ? fem_out
+                           : !s.output.directory.empty() ? s.output.directory / "fem"
+                                                         : fs::path("out") / (s.name + "_fem");
+      const bool figures = s.output.figures && !fem_no_figures;
+      const auto r = fem::run(s, {out, figures, CRUSHBAND_VERSION, fem_threads});
+      std::cout << (r.stopped ? "stopped" : "finished") << ": " << s.name << " (FEM), " << r.cells << " cells, " << r.dofs
+                << " dofs, " << r.steps << " load steps (" << r.cuts << " cuts), " << r.newton_iterations
+                << " Newton iterations, gamma_a = " << 100.0 * r.final_strain << " %, " << r.wall_seconds << " s\n"
+                << "peak q_d = " << r.peak_differential_stress * 1e-6 << " MPa at gamma_a = " << 100.0 * r.strain_at_peak
+                << " %\n"
+                << "wrote " << out.string() << "/{curve.csv, solution.pvd, solution_*.vtu, final_cells.csv"
+                << (figures ? ", force_strain.png, final_state.png" : "") << "}\n";
+      if (r.stopped) {
+        std::cerr << "crushband: FEM stopped: " << r.diagnostic << " (the curve is kept)\n";
+        return 5;
       }
     } else if (*band) {
       double sum = 0.0;

@@ -5,6 +5,7 @@ add_library(scene
   src/csv.cpp
   src/gnuplot.cpp
   src/hdf5.cpp
+  src/interrupt.cpp
   src/particle_snapshots.cpp
   src/scene.cpp)
 add_library(crushband::scene ALIAS scene)

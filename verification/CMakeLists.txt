@@ -3,4 +3,4 @@ add_library(verification
   src/band_width.cpp)
 add_library(crushband::verification ALIAS verification)
 target_include_directories(verification PUBLIC include)
-target_link_libraries(verification PUBLIC sph scene shared_material)
+target_link_libraries(verification PUBLIC sph fem_reference scene shared_material)

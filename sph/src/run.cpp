@@ -5,22 +5,20 @@
 
 #include <algorithm>
 #include <chrono>
-#include <csignal>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <optional>
 
 #include "crushband/scene/csv.hpp"
 #include "crushband/scene/gnuplot.hpp"
+#include "crushband/scene/interrupt.hpp"
 #include "crushband/scene/particle_snapshots.hpp"
 #include "crushband/sph/solver.hpp"
 
 namespace crushband::sph {
 
 namespace {
-
-volatile std::sig_atomic_t interrupt_requested = 0;
-extern "C" void request_interrupt(int) { interrupt_requested = 1; }
 
 const std::vector<std::string> curve_columns = {
     "step", "time", "axial_strain", "axial_force", "axial_stress", "differential_stress", "von_mises_q",
@@ -158,8 +156,7 @@ RunSummary run(const scene::Scene& scene, const RunOptions& o) {
     }
   };
 
-  interrupt_requested = 0;
-  auto previous = std::signal(SIGINT, request_interrupt);
+  std::optional<scene::InterruptGuard> interrupt(std::in_place);
   const bool terminal = isatty(STDERR_FILENO);
   auto last_progress = clock::now();
   const long first_step = solver.step_count();
@@ -169,7 +166,7 @@ RunSummary run(const scene::Scene& scene, const RunOptions& o) {
       const long n = solver.step_count();
       const bool snapshot = n % snapshot_every == 0;
       if (snapshot || n % curve_every == 0) record(snapshot);
-      if (interrupt_requested) {
+      if (interrupt->requested()) {
         summary.interrupted = true;
         break;
       }
@@ -189,11 +186,10 @@ RunSummary run(const scene::Scene& scene, const RunOptions& o) {
   } catch (const Instability&) {
     // Keep the state that went unstable for diagnosis; the checkpoint stays at the last good output.
     fields.write(snapshots, solver);
-    std::signal(SIGINT, previous);
     if (terminal) std::cerr << "\n";
     throw;
   }
-  std::signal(SIGINT, previous);
+  interrupt.reset();
   if (terminal) std::cerr << "\n";
   record(true);
   write_final_particles(o.out / "final_particles.csv", solver);

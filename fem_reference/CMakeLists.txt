@@ -1,0 +1,12 @@
+# The FEM reference (MODEL.md §5): deal.II gradient-damage solver using shared_material.
+# Linked to deal.II's imported targets directly (not DEAL_II_SETUP_TARGET, which would impose
+# its -std=c++17 -g -O2 on our C++20 Release flags).
+add_library(fem_reference
+  src/gradient_damage.cpp
+  src/run.cpp)
+add_library(crushband::fem_reference ALIAS fem_reference)
+target_include_directories(fem_reference PUBLIC include)
+target_include_directories(fem_reference SYSTEM PRIVATE ${DEAL_II_INCLUDE_DIRS})
+target_compile_definitions(fem_reference PRIVATE BOOST_NO_AUTO_PTR $<IF:$<CONFIG:Debug>,DEBUG,NDEBUG>)
+target_link_libraries(fem_reference PUBLIC scene shared_material
+                                    PRIVATE $<IF:$<CONFIG:Debug>,${DEAL_II_TARGET_DEBUG},${DEAL_II_TARGET_RELEASE}>)

@@ -1,0 +1,98 @@
+#pragma once
+// The FEM reference (MODEL.md §5): quasi-static plane strain with the implicit gradient model
+// ε̄ − l²∇²ε̄ = ε_eq in Ω, ∇ε̄·n = 0 on Γ, solved monolithically for (u, ε̄) with deal.II.
+// deal.II stays behind this header.
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "crushband/scene/scene.hpp"
+
+namespace crushband::fem {
+
+// Forces per metre of thickness, tension positive, as in the SPH curve.
+struct Measures {
+  double axial_strain = 0.0;         // γ_a = −u_y(top)/H
+  double axial_force = 0.0;          // y-force of the top platen on the specimen (reaction)
+  double bottom_force = 0.0;         // −y-force of the bottom platen on the specimen
+  double face_force = 0.0;           // ∫ σ_yy dx over the top face
+  double axial_stress = 0.0;         // F/W
+  double differential_stress = 0.0;  // q_d = σ_c − F/W
+  double von_mises = 0.0;            // volume-averaged von Mises q
+  double max_damage = 0.0;
+};
+
+// The state of one cell (averaged over its quadrature points) at its centre.
+struct CellSample {
+  double x = 0.0, y = 0.0, accumulated_plastic_strain = 0.0, damage = 0.0, pc = 0.0, kappa = 0.0;
+};
+
+struct NewtonReport {
+  bool converged = false;
+  int iterations = 0;
+  std::vector<double> residuals;  // ‖R_u‖ relative to the step's first, per iteration
+  std::string failure;            // why it did not converge
+};
+
+// Hooks for verification problems the scene format does not describe.
+struct Customisation {
+  std::function<double(double x, double y)> stiffness_scale;  // E(x) = scale·E
+  double mesh_distortion = 0.0;  // random interior-vertex shift, as a fraction of the cell size
+};
+
+class GradientDamageSolver {
+ public:
+  explicit GradientDamageSolver(const scene::Scene& scene, Customisation custom = {});
+  ~GradientDamageSolver();
+  GradientDamageSolver(const GradientDamageSolver&) = delete;
+  GradientDamageSolver& operator=(const GradientDamageSolver&) = delete;
+
+  // Newton from the committed state to the top platen at u_y = top_displacement (negative
+  // shortens), over the time dt of the viscous damage regularisation.
+  NewtonReport solve(double top_displacement, double dt);
+  void commit();  // the converged iterate becomes the history (MODEL.md: only converged steps)
+  void reject();  // back to the committed solution
+
+  Measures measures() const;
+  double nonlocal_strain_at(double x, double y) const;  // ε̄ (ε_eq for local models)
+  double accumulated_plastic_strain_at(double x, double y) const;  // cell value around (x, y)
+  double damage_at(double x, double y) const;
+  std::vector<CellSample> cell_samples() const;
+  std::size_t dofs() const;
+  std::size_t cells() const;
+  double width() const;
+  double height() const;
+  void write_vtu(const std::filesystem::path& file) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// Threads for assembly (deal.II's WorkStream); 0: all cores.
+void set_threads(int threads);
+
+struct RunOptions {
+  std::filesystem::path out;
+  bool figures = true;
+  std::string version;
+  int threads = 0;  // 0: all
+};
+
+struct RunSummary {
+  std::size_t dofs = 0, cells = 0;
+  long steps = 0, newton_iterations = 0, cuts = 0;
+  double wall_seconds = 0.0, final_strain = 0.0;
+  double peak_differential_stress = 0.0, strain_at_peak = 0.0;
+  bool stopped = false;      // at the minimum load step
+  bool interrupted = false;  // Ctrl-C: the curve and a last VTU are written
+  std::string diagnostic;
+};
+
+// Load steps of [fem] initial_step, halved on a Newton failure down to min_step (then the run
+// stops with a diagnostic, keeping the curve), grown by 1.5 after easy steps.
+RunSummary run(const scene::Scene& scene, const RunOptions& options);
+
+}  // namespace crushband::fem

@@ -1,0 +1,662 @@
+// The deal.II side of the FEM reference, in the phases of deal.II's step-44: setup (mesh, dofs,
+// history), assemble (residual and consistent tangent of the coupled system), solve (UMFPACK),
+// output. Equation numbers refer to MODEL.md §5.
+#include "crushband/fem/gradient_damage.hpp"
+
+#include <deal.II/base/multithread_info.h>
+#include <deal.II/base/quadrature_lib.h>
+#include <deal.II/base/work_stream.h>
+#include <deal.II/dofs/dof_handler.h>
+#include <deal.II/dofs/dof_renumbering.h>
+#include <deal.II/dofs/dof_tools.h>
+#include <deal.II/fe/fe_nothing.h>
+#include <deal.II/fe/fe_q.h>
+#include <deal.II/fe/fe_system.h>
+#include <deal.II/fe/fe_values.h>
+#include <deal.II/fe/mapping_q1.h>
+#include <deal.II/grid/grid_generator.h>
+#include <deal.II/grid/grid_tools.h>
+#include <deal.II/grid/tria.h>
+#include <deal.II/lac/affine_constraints.h>
+#include <deal.II/lac/dynamic_sparsity_pattern.h>
+#include <deal.II/lac/sparse_direct.h>
+#include <deal.II/lac/sparse_matrix.h>
+#include <deal.II/lac/vector.h>
+#include <deal.II/numerics/data_out.h>
+#include <deal.II/numerics/vector_tools.h>
+
+#include <cmath>
+#include <fstream>
+#include <random>
+#include <set>
+
+#include "crushband/material/damage.hpp"
+#include "crushband/material/material_point.hpp"
+#include "crushband/scene/input.hpp"
+
+namespace crushband::fem {
+
+using namespace dealii;
+using material::Mandel;
+using material::Tensor2;
+
+namespace {
+
+constexpr types::boundary_id free_surface = 0, bottom = 1, top = 2;
+
+const scene::FemSettings& fem_settings(const scene::Scene& s) {
+  if (!s.fem) throw scene::InputError(s.file.string() + ": the FEM solver needs a [fem] section");
+  return *s.fem;
+}
+
+// The 3×3 strain of plane strain from the 2D symmetric gradient (ε_zz = 0).
+Tensor2 embed(const SymmetricTensor<2, 2>& e) {
+  Tensor2 t = Tensor2::Zero();
+  t(0, 0) = e[0][0];
+  t(1, 1) = e[1][1];
+  t(0, 1) = t(1, 0) = e[0][1];
+  return t;
+}
+
+bool in_notch(const scene::Geometry& g, const Point<2>& c) {
+  if (!g.notch) return false;
+  const double inward = 0.5 * g.width - std::abs(c[0]);
+  return inward < g.notch->depth * (1.0 - std::abs(c[1] - 0.5 * g.height) / (0.5 * g.notch->height));
+}
+
+}  // namespace
+
+struct GradientDamageSolver::Impl {
+  scene::Scene scene;
+  const scene::FemSettings& settings;
+  material::Parameters parameters;
+  material::ModelOptions options;
+  scene::NonlocalModel model;
+  bool gradient;  // the ε̄ field exists
+  double l2 = 0.0;
+  Customisation custom;
+
+  Triangulation<2> triangulation;
+  FESystem<2> fe;
+  DoFHandler<2> dof_handler;
+  QGauss<2> quadrature;
+  QGauss<1> face_quadrature;
+  const FEValuesExtractors::Vector displacement{0};
+  const FEValuesExtractors::Scalar nonlocal{2};
+
+  AffineConstraints<double> hanging, increment_constraints;
+  SparsityPattern sparsity;
+  SparseMatrix<double> tangent;
+  Vector<double> solution, committed_solution, residual, full_residual;
+  std::vector<bool> is_nonlocal_dof, top_y_dof, bottom_y_dof;
+
+  // Quadrature-point history (step-44): committed states, the current iterate, per-point E scale
+  // and p_c0.
+  std::vector<material::State> history, iterate;
+  std::vector<double> stiffness_scale;
+  double top_displacement = 0.0, committed_top_displacement = 0.0, dt = 0.0;
+
+  Impl(const scene::Scene& s, Customisation c)
+      : scene(s),
+        settings(fem_settings(s)),
+        parameters(s.model.parameters),
+        options(s.model.options),
+        model(s.model.damage.model),
+        gradient(s.model.options.damage && s.model.damage.model == scene::NonlocalModel::gradient),
+        custom(std::move(c)),
+        fe(FE_Q<2>(unsigned(settings.degree_displacement)), 2,
+           gradient ? static_cast<const FiniteElement<2>&>(FE_Q<2>(unsigned(settings.degree_nonlocal)))
+                    : static_cast<const FiniteElement<2>&>(FE_Nothing<2>()),
+           1),
+        quadrature(unsigned(settings.degree_displacement) + 1),
+        face_quadrature(unsigned(settings.degree_displacement) + 1) {
+    if (options.damage && (model == scene::NonlocalModel::integral))
+      throw scene::InputError(s.file.string() +
+                              ": key 'damage.model' = \"integral\": the FEM reference solves \"gradient\", "
+                              "\"local\" or \"none\" (MODEL.md §5)");
+    const scene::DamageSettings& d = s.model.damage;
+    // Same default length as the SPH run: l² = A2 = 5h²/36 with h = k_h Δ of [sph], or of the mesh.
+    const double h = s.sph ? s.sph->kh * s.sph->spacing : 1.5 * settings.element_size;
+    const double spacing = s.sph ? s.sph->spacing : settings.element_size;
+    l2 = d.length ? *d.length * *d.length
+         : d.length_over_spacing ? std::pow(*d.length_over_spacing * spacing, 2)
+                                 : 5.0 * h * h / 36.0;
+    make_mesh();
+    setup_system();
+  }
+
+  void make_mesh() {
+    const scene::Geometry& g = scene.geometry;
+    const unsigned nx = std::max(1u, unsigned(std::lround(g.width / settings.element_size)));
+    const unsigned ny = std::max(1u, unsigned(std::lround(g.height / settings.element_size)));
+    Triangulation<2> block;
+    GridGenerator::subdivided_hyper_rectangle(block, {nx, ny}, Point<2>(-0.5 * g.width, 0.0),
+                                              Point<2>(0.5 * g.width, g.height));
+    std::set<Triangulation<2>::active_cell_iterator> notch;
+    for (const auto& cell : block.active_cell_iterators())
+      if (in_notch(g, cell->center())) notch.insert(cell);
+    if (notch.empty()) triangulation.copy_triangulation(block);
+    else GridGenerator::create_triangulation_with_removed_cells(block, notch, triangulation);
+    if (settings.neck_element_size && g.notch)
+      while (true) {
+        bool refined = false;
+        for (const auto& cell : triangulation.active_cell_iterators())
+          if (std::abs(cell->center()[1] - 0.5 * g.height) < g.notch->height &&
+              cell->extent_in_direction(0) > *settings.neck_element_size * (1 + 1e-9)) {
+            cell->set_refine_flag();
+            refined = true;
+          }
+        if (!refined) break;
+        triangulation.execute_coarsening_and_refinement();
+      }
+    if (custom.mesh_distortion > 0.0) GridTools::distort_random(custom.mesh_distortion, triangulation, true, 7);
+    for (const auto& cell : triangulation.active_cell_iterators())
+      for (const auto& face : cell->face_iterators())
+        if (face->at_boundary()) {
+          const double y = face->center()[1];
+          face->set_boundary_id(std::abs(y) < 1e-9 * g.height                ? bottom
+                                : std::abs(y - g.height) < 1e-9 * g.height ? top
+                                                                             : free_surface);
+        }
+  }
+
+  void setup_system() {
+    dof_handler.reinit(triangulation);
+    dof_handler.distribute_dofs(fe);
+    DoFRenumbering::Cuthill_McKee(dof_handler);
+    hanging.clear();
+    DoFTools::make_hanging_node_constraints(dof_handler, hanging);
+    hanging.close();
+
+    // Platen constraints on the increment: bottom fixed, top displaced; frictionless platens
+    // constrain only u_y, with u_x pinned at one bottom vertex against rigid translation.
+    increment_constraints.clear();
+    increment_constraints.merge(hanging);
+    const bool bonded = scene.loading.contact == scene::PlatenContact::bonded;
+    const ComponentMask all = fe.component_mask(displacement);
+    const ComponentMask y_only = fe.component_mask(FEValuesExtractors::Scalar(1));
+    Functions::ZeroFunction<2> zero(3);
+    for (types::boundary_id b : {bottom, top})
+      VectorTools::interpolate_boundary_values(dof_handler, b, zero, increment_constraints, bonded ? all : y_only);
+    if (!bonded) {
+      const auto x_pin = pinned_x_dof();
+      if (!increment_constraints.is_constrained(x_pin)) increment_constraints.add_line(x_pin);
+    }
+    increment_constraints.close();
+
+    DynamicSparsityPattern dsp(dof_handler.n_dofs());
+    DoFTools::make_sparsity_pattern(dof_handler, dsp, increment_constraints, false);
+    sparsity.copy_from(dsp);
+    tangent.reinit(sparsity);
+    for (auto* v : {&solution, &committed_solution, &residual, &full_residual}) v->reinit(dof_handler.n_dofs());
+
+    // Which dofs are ε̄, and which are u_y on each platen (for the reactions).
+    is_nonlocal_dof.assign(dof_handler.n_dofs(), false);
+    top_y_dof.assign(dof_handler.n_dofs(), false);
+    bottom_y_dof.assign(dof_handler.n_dofs(), false);
+    std::vector<types::global_dof_index> indices(fe.n_dofs_per_cell());
+    for (const auto& cell : dof_handler.active_cell_iterators()) {
+      cell->get_dof_indices(indices);
+      for (unsigned i = 0; i < fe.n_dofs_per_cell(); ++i)
+        if (fe.system_to_component_index(i).first == 2) is_nonlocal_dof[indices[i]] = true;
+      for (const auto& face : cell->face_iterators())
+        if (face->at_boundary() && (face->boundary_id() == top || face->boundary_id() == bottom)) {
+          std::vector<types::global_dof_index> face_dofs(fe.n_dofs_per_face());
+          face->get_dof_indices(face_dofs);
+          for (unsigned i = 0; i < fe.n_dofs_per_face(); ++i)
+            if (fe.face_system_to_component_index(i).first == 1)
+              (face->boundary_id() == top ? top_y_dof : bottom_y_dof)[face_dofs[i]] = true;
+        }
+    }
+
+    // History: σ0 = σ_c·1 at every point, p_c0 from the scene's field (seeded, in point order).
+    const std::size_t points = triangulation.n_active_cells() * quadrature.size();
+    history.clear();
+    history.reserve(points);
+    stiffness_scale.assign(points, 1.0);
+    std::mt19937_64 random(scene.heterogeneity ? scene.heterogeneity->seed : 0);
+    std::normal_distribution<double> normal(0.0, 1.0);
+    FEValues<2> values(fe, quadrature, update_quadrature_points);
+    for (const auto& cell : dof_handler.active_cell_iterators()) {
+      values.reinit(cell);
+      for (unsigned q = 0; q < quadrature.size(); ++q) {
+        const double pc0 = scene.heterogeneity
+                               ? parameters.pc0 * (1.0 + scene.heterogeneity->relative_sd * normal(random))
+                               : parameters.pc0;
+        history.push_back(material::initial_state(parameters, scene.loading.confining, pc0));
+        if (custom.stiffness_scale) {
+          const Point<2>& x = values.quadrature_point(q);
+          stiffness_scale[history.size() - 1] = custom.stiffness_scale(x[0], x[1]);
+        }
+      }
+    }
+    iterate = history;
+  }
+
+  // u_x of the bottom vertex nearest x = 0 (vertex dofs of the system: u_x, u_y, then ε̄).
+  types::global_dof_index pinned_x_dof() const {
+    double best = INFINITY;
+    types::global_dof_index pin = 0;
+    for (const auto& cell : dof_handler.active_cell_iterators())
+      for (unsigned v = 0; v < cell->n_vertices(); ++v)
+        if (std::abs(cell->vertex(v)[1]) < 1e-9 * scene.geometry.height && std::abs(cell->vertex(v)[0]) < best) {
+          best = std::abs(cell->vertex(v)[0]);
+          pin = cell->vertex_dof_index(v, 0);
+        }
+    return pin;
+  }
+
+  material::Parameters parameters_at(std::size_t point) const {
+    material::Parameters p = parameters;
+    p.E *= stiffness_scale[point];
+    return p;
+  }
+
+  // The viscous damage regularisation: κ relaxes towards ε̄ with time τ, implicit in time,
+  // κ_n+1 = κ_n + (ε̄ − κ_n)·Δt/(τ + Δt) while ε̄ > κ_n; τ = 0 is the rate-independent law.
+  double relaxed(double nonlocal, double kappa_n, double& slope) const {
+    slope = 1.0;
+    if (settings.viscous_time <= 0.0 || nonlocal <= kappa_n) return nonlocal;
+    slope = dt / (settings.viscous_time + dt);
+    return kappa_n + (nonlocal - kappa_n) * slope;
+  }
+
+  // ε_eq of the current iterate: of εᵖ_n+1 for the plastic driver (fully implicit, MODEL.md §5),
+  // of the driver's total strain otherwise.
+  double source(const material::Parameters& p, const material::State& n, const material::Update& u,
+                const Tensor2& strain) const {
+    return options.driver == material::DamageDriver::plastic ? material::equivalent_strain(p, u.state.plastic_strain)
+                                                             : material::local_equivalent_strain(p, options, n, strain);
+  }
+
+  struct PointResult {
+    material::Update update;
+    double source = 0.0;
+    Mandel dsource_dstrain = Mandel::Zero();  // ∂ε_eq/∂ε (Mandel, so contraction is a dot product)
+    double dsource_dnonlocal = 0.0;
+    Mandel dstress_dnonlocal = Mandel::Zero();
+  };
+
+  // One quadrature point: the shared material update at (ε, ε̄) and the derivatives the coupled
+  // tangent needs. Local models take ε̄ = ε_eq of the driver's strain at this iterate.
+  PointResult evaluate_point(std::size_t point, const Tensor2& strain, double nonlocal_field) const {
+    const material::Parameters p = parameters_at(point);
+    const material::State& n = history[point];
+    PointResult r;
+    if (!options.damage) {
+      r.update = material::update(p, options, n, strain, 0.0, true);
+      return r;
+    }
+    if (!gradient) {
+      // Local: ε̄ = ε_eq(driving strain of the last converged state or this strain); its
+      // derivative enters the tangent directly (as the material-point driver does).
+      const double eq = material::local_equivalent_strain(p, options, n, strain);
+      double slope;
+      const double kappa_input = relaxed(eq, n.kappa, slope);
+      r.update = material::update(p, options, n, strain, kappa_input, true);
+      if (options.driver != material::DamageDriver::plastic) {
+        const Tensor2 driving = material::damage_driving_strain(options, n, strain);
+        const Mandel g = material::to_mandel(material::equivalent_strain_gradient(p, driving));
+        r.update.tangent += slope * r.update.dstress_dnonlocal * g.transpose();
+      }
+      r.source = eq;
+      return r;
+    }
+    double slope;
+    const double kappa_input = relaxed(nonlocal_field, n.kappa, slope);
+    r.update = material::update(p, options, n, strain, kappa_input, true);
+    r.dstress_dnonlocal = slope * r.update.dstress_dnonlocal;
+    r.source = source(p, n, r.update, strain);
+    if (options.driver == material::DamageDriver::plastic) {
+      // ∂ε_eq(εᵖ)/∂ε and ∂/∂ε̄ by central differences of the update (εᵖ has no closed form).
+      if (r.update.state.plastic || n.plastic) {
+        const double h_strain = 1e-7 * std::max(1e-3, strain.norm()), h_nonlocal = 1e-7 * std::max(1e-4, nonlocal_field);
+        for (int c : {0, 1, 5}) {  // the in-plane components xx, yy, xy
+          Mandel e = Mandel::Zero();
+          e(c) = h_strain;
+          const Tensor2 de = material::from_mandel(e);
+          const double plus = source(p, n, material::update(p, options, n, strain + de, kappa_input, false), strain);
+          const double minus = source(p, n, material::update(p, options, n, strain - de, kappa_input, false), strain);
+          r.dsource_dstrain(c) = (plus - minus) / (2.0 * h_strain);
+        }
+        double s1, s2;
+        const double plus = source(p, n,
+                                   material::update(p, options, n, strain, relaxed(nonlocal_field + h_nonlocal, n.kappa, s1), false),
+                                   strain);
+        const double minus = source(p, n,
+                                    material::update(p, options, n, strain, relaxed(nonlocal_field - h_nonlocal, n.kappa, s2), false),
+                                    strain);
+        r.dsource_dnonlocal = (plus - minus) / (2.0 * h_nonlocal);
+      }
+    } else {
+      const Tensor2 driving = material::damage_driving_strain(options, n, strain);
+      r.dsource_dstrain = material::to_mandel(material::equivalent_strain_gradient(p, driving));
+    }
+    return r;
+  }
+
+  struct Scratch {
+    FEValues<2> values;
+    std::vector<SymmetricTensor<2, 2>> strains;
+    std::vector<double> nonlocal_values;
+    std::vector<Tensor<1, 2>> nonlocal_gradients;
+    std::vector<Mandel> shape_strain;  // sym∇φ_i embedded in 3×3, Mandel
+    Scratch(const FiniteElement<2>& fe, const Quadrature<2>& q)
+        : values(fe, q, update_values | update_gradients | update_JxW_values),
+          strains(q.size()),
+          nonlocal_values(q.size()),
+          nonlocal_gradients(q.size()),
+          shape_strain(fe.n_dofs_per_cell()) {}
+    Scratch(const Scratch& o)
+        : values(o.values.get_fe(), o.values.get_quadrature(), o.values.get_update_flags()),
+          strains(o.strains.size()),
+          nonlocal_values(o.nonlocal_values.size()),
+          nonlocal_gradients(o.nonlocal_gradients.size()),
+          shape_strain(o.shape_strain.size()) {}
+  };
+
+  struct Copy {
+    FullMatrix<double> matrix;
+    Vector<double> rhs;
+    std::vector<types::global_dof_index> indices;
+    bool failed = false;
+    material::UpdateStatus status = material::UpdateStatus::ok;
+    Point<2> where;
+    explicit Copy(unsigned n) : matrix(n, n), rhs(n), indices(n) {}
+  };
+
+  // Residual R = [∫ sym∇v : (σ − σ_c·1); ∫ w (ε̄ − ε_eq) + l² ∇w·∇ε̄] and its tangent; the
+  // residual without constraints is kept for the reactions.
+  bool assemble(std::string& failure) {
+    tangent = 0.0;
+    residual = 0.0;
+    full_residual = 0.0;
+    bool failed = false;
+    const double sigma_c = scene.loading.confining;
+    auto worker = [&](const typename DoFHandler<2>::active_cell_iterator& cell, Scratch& s, Copy& c) {
+      s.values.reinit(cell);
+      cell->get_dof_indices(c.indices);
+      c.matrix = 0.0;
+      c.rhs = 0.0;
+      c.failed = false;
+      s.values[displacement].get_function_symmetric_gradients(solution, s.strains);
+      if (gradient) {
+        s.values[nonlocal].get_function_values(solution, s.nonlocal_values);
+        s.values[nonlocal].get_function_gradients(solution, s.nonlocal_gradients);
+      }
+      const unsigned n = fe.n_dofs_per_cell();
+      for (unsigned q = 0; q < quadrature.size(); ++q) {
+        const std::size_t point = cell->active_cell_index() * quadrature.size() + q;
+        const Tensor2 strain = embed(s.strains[q]);
+        const PointResult r = evaluate_point(point, strain, gradient ? s.nonlocal_values[q] : 0.0);
+        if (r.update.status != material::UpdateStatus::ok) {
+          c.failed = true;
+          c.status = r.update.status;
+          c.where = cell->center();
+          return;
+        }
+        iterate[point] = r.update.state;
+        const Mandel stress = material::to_mandel(r.update.state.stress - sigma_c * Tensor2::Identity());
+        const double JxW = s.values.JxW(q);
+        for (unsigned i = 0; i < n; ++i)
+          s.shape_strain[i] = fe.system_to_component_index(i).first < 2
+                                  ? material::to_mandel(embed(s.values[displacement].symmetric_gradient(i, q)))
+                                  : Mandel::Zero();
+        for (unsigned i = 0; i < n; ++i) {
+          const bool u_i = fe.system_to_component_index(i).first < 2;
+          if (u_i) {
+            c.rhs(i) -= s.shape_strain[i].dot(stress) * JxW;
+            const Mandel c_i = r.update.tangent.transpose() * s.shape_strain[i];
+            for (unsigned j = 0; j < n; ++j) {
+              if (fe.system_to_component_index(j).first < 2) c.matrix(i, j) += c_i.dot(s.shape_strain[j]) * JxW;
+              else c.matrix(i, j) += s.shape_strain[i].dot(r.dstress_dnonlocal) * s.values[nonlocal].value(j, q) * JxW;
+            }
+          } else {
+            const double w_i = s.values[nonlocal].value(i, q);
+            const Tensor<1, 2> grad_w_i = s.values[nonlocal].gradient(i, q);
+            c.rhs(i) -= (w_i * (s.nonlocal_values[q] - r.source) + l2 * grad_w_i * s.nonlocal_gradients[q]) * JxW;
+            for (unsigned j = 0; j < n; ++j) {
+              if (fe.system_to_component_index(j).first < 2)
+                c.matrix(i, j) -= w_i * r.dsource_dstrain.dot(s.shape_strain[j]) * JxW;
+              else
+                c.matrix(i, j) += (w_i * s.values[nonlocal].value(j, q) * (1.0 - r.dsource_dnonlocal) +
+                                   l2 * grad_w_i * s.values[nonlocal].gradient(j, q)) *
+                                  JxW;
+            }
+          }
+        }
+      }
+    };
+    auto copier = [&](const Copy& c) {
+      if (c.failed) {
+        if (!failed)
+          failure = std::string(c.status == material::UpdateStatus::invalid_input ? "non-finite strain"
+                                                                                  : "return mapping did not converge") +
+                    " in the cell at (" + std::to_string(c.where[0]) + ", " + std::to_string(c.where[1]) + ") m";
+        failed = true;
+        return;
+      }
+      increment_constraints.distribute_local_to_global(c.matrix, c.rhs, c.indices, tangent, residual);
+      for (unsigned i = 0; i < c.indices.size(); ++i) full_residual(c.indices[i]) -= c.rhs(i);
+    };
+    WorkStream::run(dof_handler.begin_active(), dof_handler.end(), worker, copier, Scratch(fe, quadrature),
+                    Copy(fe.n_dofs_per_cell()));
+    return !failed;
+  }
+
+  // ‖R‖ over the free u and ε̄ dofs separately (different units).
+  std::pair<double, double> residual_norms() const {
+    double u = 0.0, e = 0.0;
+    for (types::global_dof_index i = 0; i < residual.size(); ++i) {
+      if (increment_constraints.is_constrained(i)) continue;
+      (is_nonlocal_dof[i] ? e : u) += residual(i) * residual(i);
+    }
+    return {std::sqrt(u), std::sqrt(e)};
+  }
+
+  void apply_platen_displacement(double uy) {
+    const bool bonded = scene.loading.contact == scene::PlatenContact::bonded;
+    std::map<types::global_dof_index, double> values;
+    const ComponentMask all = fe.component_mask(displacement);
+    const ComponentMask y_only = fe.component_mask(FEValuesExtractors::Scalar(1));
+    Functions::ZeroFunction<2> zero(3);
+    VectorTools::interpolate_boundary_values(dof_handler, bottom, zero, values, bonded ? all : y_only);
+    Functions::ConstantFunction<2> moved(std::vector<double>{0.0, uy, 0.0});
+    VectorTools::interpolate_boundary_values(dof_handler, top, moved, values, bonded ? all : y_only);
+    for (const auto& [dof, value] : values) solution(dof) = value;
+    hanging.distribute(solution);
+  }
+
+  NewtonReport newton(double uy) {
+    NewtonReport report;
+    top_displacement = uy;
+    apply_platen_displacement(uy);
+    double first_u = 0.0, first_e = 0.0;
+    const double force_floor = 1e-12 * parameters.E * scene.geometry.width;
+    const double field_floor = 1e-12 * scene.geometry.width * scene.geometry.height;
+    for (int it = 0; it <= settings.max_iterations; ++it) {
+      std::string failure;
+      if (!assemble(failure)) {
+        report.failure = failure;
+        return report;
+      }
+      const auto [ru, re] = residual_norms();
+      if (it == 0) {
+        first_u = std::max(ru, force_floor);
+        first_e = std::max(re, field_floor);
+      }
+      report.residuals.push_back(ru / first_u);
+      report.iterations = it;
+      if (!std::isfinite(ru) || !std::isfinite(re)) {
+        report.failure = "non-finite residual";
+        return report;
+      }
+      if (it > 0 && ru <= settings.newton_tolerance * first_u && re <= settings.newton_tolerance * first_e) {
+        report.converged = true;
+        return report;
+      }
+      if (it == settings.max_iterations) break;
+      SparseDirectUMFPACK direct;
+      try {
+        direct.initialize(tangent);
+      } catch (const std::exception& e) {
+        report.failure = std::string("singular tangent (UMFPACK): ") + e.what();
+        return report;
+      }
+      Vector<double> increment(residual);
+      direct.solve(increment);
+      increment_constraints.distribute(increment);
+      solution += increment;
+    }
+    report.failure = "no convergence in " + std::to_string(settings.max_iterations) + " iterations";
+    return report;
+  }
+
+  // Cell values of the state (averages over the cell's points) for output and sampling.
+  double cell_average(const typename Triangulation<2>::active_cell_iterator& cell,
+                      const std::function<double(const material::State&)>& f) const {
+    double sum = 0.0;
+    for (unsigned q = 0; q < quadrature.size(); ++q) sum += f(history[cell->active_cell_index() * quadrature.size() + q]);
+    return sum / double(quadrature.size());
+  }
+
+  typename Triangulation<2>::active_cell_iterator cell_around(double x, double y) const {
+    return GridTools::find_active_cell_around_point(triangulation, Point<2>(x, y));
+  }
+};
+
+GradientDamageSolver::GradientDamageSolver(const scene::Scene& scene, Customisation custom)
+    : impl_(std::make_unique<Impl>(scene, std::move(custom))) {}
+GradientDamageSolver::~GradientDamageSolver() = default;
+
+NewtonReport GradientDamageSolver::solve(double top_displacement, double dt) {
+  impl_->dt = dt;
+  return impl_->newton(top_displacement);
+}
+
+void GradientDamageSolver::commit() {
+  impl_->history = impl_->iterate;
+  impl_->committed_solution = impl_->solution;
+  impl_->committed_top_displacement = impl_->top_displacement;
+}
+
+void GradientDamageSolver::reject() {
+  impl_->solution = impl_->committed_solution;
+  impl_->iterate = impl_->history;
+  impl_->top_displacement = impl_->committed_top_displacement;
+}
+
+Measures GradientDamageSolver::measures() const {
+  const Impl& m = *impl_;
+  Measures out;
+  const double W = m.scene.geometry.width, sigma_c = m.scene.loading.confining;
+  double top = 0.0, bottom_sum = 0.0;
+  for (types::global_dof_index i = 0; i < m.full_residual.size(); ++i) {
+    if (m.top_y_dof[i]) top += m.full_residual(i);
+    if (m.bottom_y_dof[i]) bottom_sum += m.full_residual(i);
+  }
+  out.axial_strain = -m.committed_top_displacement / m.scene.geometry.height;
+  out.axial_force = top + sigma_c * W;
+  out.bottom_force = sigma_c * W - bottom_sum;
+  out.axial_stress = out.axial_force / W;
+  out.differential_stress = sigma_c - out.axial_stress;
+  FEValues<2> values(m.fe, m.quadrature, update_JxW_values);
+  FEFaceValues<2> face(m.fe, m.face_quadrature, update_JxW_values | update_quadrature_points);
+  double q_sum = 0.0, volume = 0.0;
+  for (const auto& cell : m.dof_handler.active_cell_iterators()) {
+    values.reinit(cell);
+    const std::size_t first = cell->active_cell_index() * m.quadrature.size();
+    for (unsigned q = 0; q < m.quadrature.size(); ++q) {
+      q_sum += material::von_mises(m.history[first + q].stress) * values.JxW(q);
+      volume += values.JxW(q);
+      out.max_damage = std::max(out.max_damage, m.history[first + q].damage);
+    }
+    for (unsigned f = 0; f < cell->n_faces(); ++f)
+      if (cell->face(f)->at_boundary() && cell->face(f)->boundary_id() == top) {
+        face.reinit(cell, f);
+        // σ_yy of the cell's points, averaged: the face integral of a cell-wise constant.
+        const double syy = m.cell_average(cell, [](const material::State& s) { return s.stress(1, 1); });
+        for (unsigned q = 0; q < m.face_quadrature.size(); ++q) out.face_force += syy * face.JxW(q);
+      }
+  }
+  out.von_mises = q_sum / volume;
+  return out;
+}
+
+double GradientDamageSolver::nonlocal_strain_at(double x, double y) const {
+  const Impl& m = *impl_;
+  if (m.gradient) {
+    Vector<double> value(3);
+    VectorTools::point_value(m.dof_handler, m.committed_solution, Point<2>(x, y), value);
+    return value(2);
+  }
+  const auto cell = m.cell_around(x, y);
+  return m.cell_average(cell, [](const material::State& s) { return s.kappa; });
+}
+
+double GradientDamageSolver::accumulated_plastic_strain_at(double x, double y) const {
+  return impl_->cell_average(impl_->cell_around(x, y),
+                             [](const material::State& s) { return s.accumulated_plastic_strain; });
+}
+
+double GradientDamageSolver::damage_at(double x, double y) const {
+  return impl_->cell_average(impl_->cell_around(x, y), [](const material::State& s) { return s.damage; });
+}
+
+std::vector<CellSample> GradientDamageSolver::cell_samples() const {
+  const Impl& m = *impl_;
+  std::vector<CellSample> out;
+  out.reserve(m.triangulation.n_active_cells());
+  for (const auto& cell : m.triangulation.active_cell_iterators()) {
+    CellSample c;
+    c.x = cell->center()[0];
+    c.y = cell->center()[1];
+    c.accumulated_plastic_strain = m.cell_average(cell, [](const material::State& s) { return s.accumulated_plastic_strain; });
+    c.damage = m.cell_average(cell, [](const material::State& s) { return s.damage; });
+    c.pc = m.cell_average(cell, [](const material::State& s) { return s.pc; });
+    c.kappa = m.cell_average(cell, [](const material::State& s) { return s.kappa; });
+    out.push_back(c);
+  }
+  return out;
+}
+
+void set_threads(int threads) {
+  MultithreadInfo::set_thread_limit(threads > 0 ? unsigned(threads) : numbers::invalid_unsigned_int);
+}
+
+std::size_t GradientDamageSolver::dofs() const { return impl_->dof_handler.n_dofs(); }
+std::size_t GradientDamageSolver::cells() const { return impl_->triangulation.n_active_cells(); }
+double GradientDamageSolver::width() const { return impl_->scene.geometry.width; }
+double GradientDamageSolver::height() const { return impl_->scene.geometry.height; }
+
+void GradientDamageSolver::write_vtu(const std::filesystem::path& file) const {
+  const Impl& m = *impl_;
+  DataOut<2> out;
+  out.attach_dof_handler(m.dof_handler);
+  std::vector<std::string> names = {"u", "u", "nonlocal_eq_strain"};
+  std::vector<DataComponentInterpretation::DataComponentInterpretation> kinds = {
+      DataComponentInterpretation::component_is_part_of_vector, DataComponentInterpretation::component_is_part_of_vector,
+      DataComponentInterpretation::component_is_scalar};
+  out.add_data_vector(m.committed_solution, names, DataOut<2>::type_dof_data, kinds);
+  const std::vector<std::pair<std::string, std::function<double(const material::State&)>>> fields = {
+      {"damage", [](const material::State& s) { return s.damage; }},
+      {"kappa", [](const material::State& s) { return s.kappa; }},
+      {"pc", [](const material::State& s) { return s.pc; }},
+      {"eps_acc_p", [](const material::State& s) { return s.accumulated_plastic_strain; }},
+      {"stress_xx", [](const material::State& s) { return s.stress(0, 0); }},
+      {"stress_yy", [](const material::State& s) { return s.stress(1, 1); }},
+      {"stress_zz", [](const material::State& s) { return s.stress(2, 2); }},
+      {"stress_xy", [](const material::State& s) { return s.stress(0, 1); }}};
+  std::vector<Vector<double>> cell_data(fields.size(), Vector<double>(m.triangulation.n_active_cells()));
+  for (std::size_t k = 0; k < fields.size(); ++k) {
+    for (const auto& cell : m.triangulation.active_cell_iterators())
+      cell_data[k](cell->active_cell_index()) = m.cell_average(cell, fields[k].second);
+    out.add_data_vector(cell_data[k], fields[k].first, DataOut<2>::type_cell_data);
+  }
+  out.build_patches(unsigned(m.settings.degree_displacement));
+  std::ofstream vtu(file);
+  out.write_vtu(vtu);
+  if (!vtu) throw std::runtime_error(file.string() + ": cannot write");
+}
+
+}  // namespace crushband::fem

@@ -1,0 +1,122 @@
+#include <algorithm>
+#include <chrono>
+#include <fstream>
+#include <iostream>
+#include <optional>
+
+#include "crushband/fem/gradient_damage.hpp"
+#include "crushband/scene/csv.hpp"
+#include "crushband/scene/gnuplot.hpp"
+#include "crushband/scene/interrupt.hpp"
+
+namespace crushband::fem {
+
+namespace {
+
+void write_pvd(const std::filesystem::path& file, const std::vector<std::pair<double, std::string>>& entries) {
+  std::ofstream out(file);
+  out << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n<Collection>\n";
+  for (const auto& [strain, name] : entries)
+    out << "  <DataSet timestep=\"" << strain << "\" file=\"" << name << "\"/>\n";
+  out << "</Collection>\n</VTKFile>\n";
+}
+
+}  // namespace
+
+RunSummary run(const scene::Scene& scene, const RunOptions& o) {
+  using clock = std::chrono::steady_clock;
+  const auto start = clock::now();
+  set_threads(o.threads);
+  std::filesystem::create_directories(o.out);
+  std::ofstream(o.out / "scene.toml") << scene.text;
+  GradientDamageSolver solver(scene);
+  const scene::FemSettings& f = *scene.fem;
+  RunSummary summary;
+  summary.dofs = solver.dofs();
+  summary.cells = solver.cells();
+  const double H = scene.geometry.height, final_strain = scene.loading.final_strain;
+  const double output_interval = scene.sph ? scene.sph->output_interval : final_strain / 20.0;
+
+  scene::CsvWriter curve(o.out / "curve.csv",
+                         {"step", "axial_strain", "axial_force", "axial_stress", "differential_stress", "von_mises_q",
+                          "bottom_force", "face_force", "max_damage", "newton_iterations", "load_step"});
+  auto record = [&](long step, int iterations, double load_step) {
+    const Measures m = solver.measures();
+    curve.row({double(step), m.axial_strain, m.axial_force, m.axial_stress, m.differential_stress, m.von_mises,
+               m.bottom_force, m.face_force, m.max_damage, double(iterations), load_step});
+    if (m.differential_stress > summary.peak_differential_stress) {
+      summary.peak_differential_stress = m.differential_stress;
+      summary.strain_at_peak = m.axial_strain;
+    }
+  };
+  std::vector<std::pair<double, std::string>> outputs;
+  auto snapshot = [&](double strain) {
+    const std::string name = "solution_" + std::to_string(outputs.size()) + ".vtu";
+    solver.write_vtu(o.out / name);
+    outputs.emplace_back(strain, name);
+    write_pvd(o.out / "solution.pvd", outputs);
+  };
+  record(0, 0, 0.0);
+  snapshot(0.0);
+
+  std::optional<scene::InterruptGuard> interrupt(std::in_place);
+  double strain = 0.0, step_size = f.initial_step, next_output = output_interval;
+  int easy = 0;
+  while (strain < final_strain * (1.0 - 1e-12) && !interrupt->requested()) {
+    const double d = std::min(step_size, final_strain - strain);
+    const NewtonReport r = solver.solve(-(strain + d) * H, d * H / scene.loading.platen_speed);
+    if (!r.converged) {
+      solver.reject();
+      ++summary.cuts;
+      step_size = 0.5 * d;
+      easy = 0;
+      if (step_size < f.min_step) {
+        summary.stopped = true;
+        summary.diagnostic = "load step below [fem] min_step = " + std::to_string(f.min_step) + " at gamma_a = " +
+                             std::to_string(strain) + " (" + r.failure + ")";
+        break;
+      }
+      continue;
+    }
+    solver.commit();
+    strain += d;
+    ++summary.steps;
+    summary.newton_iterations += r.iterations;
+    record(summary.steps, r.iterations, d);
+    if (strain >= next_output * (1.0 - 1e-9)) {
+      snapshot(strain);
+      next_output += output_interval;
+    }
+    // Grow after three easy steps, never beyond the initial step.
+    easy = r.iterations <= 4 ? easy + 1 : 0;
+    if (easy >= 3) step_size = std::min(1.5 * step_size, f.initial_step), easy = 0;
+    std::cerr << "\rFEM step " << summary.steps << "  gamma_a " << 100.0 * strain << " %  Newton " << r.iterations
+              << "  dgamma " << d << "      " << std::flush;
+  }
+  summary.interrupted = interrupt->requested();
+  interrupt.reset();
+  std::cerr << "\n";
+  if (outputs.back().first != strain) snapshot(strain);
+  {
+    scene::CsvWriter cells(o.out / "final_cells.csv", {"x", "y", "eps_acc_p", "damage", "pc", "kappa"});
+    for (const CellSample& c : solver.cell_samples()) cells.row({c.x, c.y, c.accumulated_plastic_strain, c.damage, c.pc, c.kappa});
+  }
+  if (o.figures) {
+    std::string name = scene.name;
+    std::replace(name.begin(), name.end(), '_', ' ');
+    const auto c = o.out / "curve.csv";
+    scene::write_figure(o.out / "force_strain.png",
+                        {{name + " (FEM): differential stress against axial strain", "axial strain γ_a [%]",
+                          "stress [MPa]", "",
+                          {{c, "axial_strain", "differential_stress", "q_d = σ_c − F/W", 100.0, 1e-6},
+                           {c, "axial_strain", "von_mises_q", "volume-averaged von Mises q", 100.0, 1e-6}}}});
+    scene::write_particle_maps(o.out / "final_state.png", o.out / "final_cells.csv", "x", "y",
+                               {{"accumulated plastic strain ε^p_{acc}", "eps_acc_p"}, {"damage d", "damage"}}, 1e3,
+                               "[mm]");
+  }
+  summary.final_strain = strain;
+  summary.wall_seconds = std::chrono::duration<double>(clock::now() - start).count();
+  return summary;
+}
+
+}  // namespace crushband::fem
