@@ -33,3 +33,6 @@ target_link_libraries(sph_tests PRIVATE sph Boost::headers)
 add_test(NAME e2e.sph_scenes
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/sph_scenes.sh $<TARGET_FILE:crushband> ${PROJECT_SOURCE_DIR}/cases)
 set_tests_properties(e2e.sph_scenes PROPERTIES LABELS e2e TIMEOUT 600)
+
+crushband_test(fem_tests fem/fem_test.cpp)
+target_link_libraries(fem_tests PRIVATE fem_reference)

@@ -88,7 +88,8 @@ struct GradientDamageSolver::Impl {
   SparsityPattern sparsity;
   SparseMatrix<double> tangent;
   Vector<double> solution, committed_solution, residual, full_residual;
-  std::vector<bool> is_nonlocal_dof, top_y_dof, bottom_y_dof;
+  std::vector<bool> is_nonlocal_dof, is_uy_dof, top_y_dof, bottom_y_dof;
+  std::vector<double> support_y;  // y of each dof's support point
 
   // Quadrature-point history (step-44): committed states, the current iterate, per-point E scale
   // and p_c0.
@@ -192,13 +193,23 @@ struct GradientDamageSolver::Impl {
 
     // Which dofs are ε̄, and which are u_y on each platen (for the reactions).
     is_nonlocal_dof.assign(dof_handler.n_dofs(), false);
+    is_uy_dof.assign(dof_handler.n_dofs(), false);
+    support_y.assign(dof_handler.n_dofs(), 0.0);
+    {
+      std::vector<Point<2>> points(dof_handler.n_dofs());
+      DoFTools::map_dofs_to_support_points(MappingQ1<2>(), dof_handler, points);
+      for (types::global_dof_index i = 0; i < points.size(); ++i) support_y[i] = points[i][1];
+    }
     top_y_dof.assign(dof_handler.n_dofs(), false);
     bottom_y_dof.assign(dof_handler.n_dofs(), false);
     std::vector<types::global_dof_index> indices(fe.n_dofs_per_cell());
     for (const auto& cell : dof_handler.active_cell_iterators()) {
       cell->get_dof_indices(indices);
-      for (unsigned i = 0; i < fe.n_dofs_per_cell(); ++i)
-        if (fe.system_to_component_index(i).first == 2) is_nonlocal_dof[indices[i]] = true;
+      for (unsigned i = 0; i < fe.n_dofs_per_cell(); ++i) {
+        const unsigned component = fe.system_to_component_index(i).first;
+        is_nonlocal_dof[indices[i]] = component == 2;
+        is_uy_dof[indices[i]] = component == 1;
+      }
       for (const auto& face : cell->face_iterators())
         if (face->at_boundary() && (face->boundary_id() == top || face->boundary_id() == bottom)) {
           std::vector<types::global_dof_index> face_dofs(fe.n_dofs_per_face());
@@ -454,7 +465,13 @@ struct GradientDamageSolver::Impl {
     return {std::sqrt(u), std::sqrt(e)};
   }
 
+  // The predictor adds the homogeneous field (0, Δu·y/H) of the platen increment to every u_y, so
+  // the first iterate is not a strain concentrated in the top row of cells; then the platen
+  // values are set exactly.
   void apply_platen_displacement(double uy) {
+    const double increment = uy - committed_top_displacement, H = scene.geometry.height;
+    for (types::global_dof_index i = 0; i < solution.size(); ++i)
+      if (is_uy_dof[i]) solution(i) = committed_solution(i) + increment * support_y[i] / H;
     const bool bonded = scene.loading.contact == scene::PlatenContact::bonded;
     std::map<types::global_dof_index, double> values;
     const ComponentMask all = fe.component_mask(displacement);
@@ -550,24 +567,26 @@ Measures GradientDamageSolver::measures() const {
   const Impl& m = *impl_;
   Measures out;
   const double W = m.scene.geometry.width, sigma_c = m.scene.loading.confining;
-  double top = 0.0, bottom_sum = 0.0;
+  double top_reaction = 0.0, bottom_reaction = 0.0;
   for (types::global_dof_index i = 0; i < m.full_residual.size(); ++i) {
-    if (m.top_y_dof[i]) top += m.full_residual(i);
-    if (m.bottom_y_dof[i]) bottom_sum += m.full_residual(i);
+    if (m.top_y_dof[i]) top_reaction += m.full_residual(i);
+    if (m.bottom_y_dof[i]) bottom_reaction += m.full_residual(i);
   }
-  out.axial_strain = -m.committed_top_displacement / m.scene.geometry.height;
-  out.axial_force = top + sigma_c * W;
-  out.bottom_force = sigma_c * W - bottom_sum;
+  const double H = m.scene.geometry.height;
+  out.axial_strain = -m.committed_top_displacement / H;
+  out.axial_force = top_reaction + sigma_c * W;
+  out.bottom_force = sigma_c * W - bottom_reaction;
   out.axial_stress = out.axial_force / W;
   out.differential_stress = sigma_c - out.axial_stress;
   FEValues<2> values(m.fe, m.quadrature, update_JxW_values);
   FEFaceValues<2> face(m.fe, m.face_quadrature, update_JxW_values | update_quadrature_points);
-  double q_sum = 0.0, volume = 0.0;
+  double q_sum = 0.0, volume = 0.0, excess_yy = 0.0;
   for (const auto& cell : m.dof_handler.active_cell_iterators()) {
     values.reinit(cell);
     const std::size_t first = cell->active_cell_index() * m.quadrature.size();
     for (unsigned q = 0; q < m.quadrature.size(); ++q) {
       q_sum += material::von_mises(m.history[first + q].stress) * values.JxW(q);
+      excess_yy += (m.history[first + q].stress(1, 1) - sigma_c) * values.JxW(q);
       volume += values.JxW(q);
       out.max_damage = std::max(out.max_damage, m.history[first + q].damage);
     }
@@ -580,6 +599,7 @@ Measures GradientDamageSolver::measures() const {
       }
   }
   out.von_mises = q_sum / volume;
+  out.volume_force = excess_yy / H + sigma_c * W;
   return out;
 }
 

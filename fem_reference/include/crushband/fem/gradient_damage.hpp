@@ -17,7 +17,10 @@ struct Measures {
   double axial_strain = 0.0;         // γ_a = −u_y(top)/H
   double axial_force = 0.0;          // y-force of the top platen on the specimen (reaction)
   double bottom_force = 0.0;         // −y-force of the bottom platen on the specimen
-  double face_force = 0.0;           // ∫ σ_yy dx over the top face
+  double face_force = 0.0;           // ∫ σ_yy dx over the top face (cell averages of σ_yy)
+  // (1/H)∫(σ_yy − σ_c) dΩ + σ_c W: the reaction tested with v = (0, y/H), which lies in the
+  // displacement space, so it equals axial_force in every converged state.
+  double volume_force = 0.0;
   double axial_stress = 0.0;         // F/W
   double differential_stress = 0.0;  // q_d = σ_c − F/W
   double von_mises = 0.0;            // volume-averaged von Mises q

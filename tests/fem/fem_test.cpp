@@ -1,0 +1,321 @@
+// The FEM reference (MODEL.md §5): patch test on a distorted mesh, quadratic Newton in a plastic
+// step, the reaction identity, l → 0 consistency of the gradient equation, and the Peerlings
+// et al. (1996) bar against its analytic solution.
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <cstdio>
+#include <functional>
+
+#include "crushband/fem/gradient_damage.hpp"
+#include "crushband/material/presets.hpp"
+#include "crushband/scene/input.hpp"
+
+using namespace crushband;
+using fem::GradientDamageSolver;
+
+namespace {
+
+scene::Scene fem_scene(const std::string& rock, double width, double height, double element, double confining) {
+  scene::Scene s;
+  s.file = "fem_test.toml";
+  s.name = "fem_test";
+  s.text = "fem test";
+  s.geometry.width = width;
+  s.geometry.height = height;
+  s.model.preset = rock;
+  s.model.parameters = *material::preset(rock);
+  s.loading = {confining, 1e-4, 0.01, scene::PlatenContact::bonded};
+  scene::FemSettings f;
+  f.element_size = element;
+  f.initial_step = 1e-3;
+  f.min_step = 1e-7;
+  f.newton_tolerance = 1e-10;
+  s.fem = f;
+  return s;
+}
+
+void elastic(scene::Scene& s) {
+  s.model.options.plasticity = false;
+  s.model.options.damage = false;
+  s.model.damage.model = scene::NonlocalModel::none;
+}
+
+// Load in equal steps to u_y(top) = target; every step must converge.
+void load(GradientDamageSolver& solver, double target, int steps) {
+  for (int k = 1; k <= steps; ++k) {
+    const fem::NewtonReport r = solver.solve(target * k / steps, 1.0);
+    ASSERT_TRUE(r.converged) << "step " << k << ": " << r.failure;
+    solver.commit();
+  }
+}
+
+}  // namespace
+
+// Homogeneous plane-strain compression with frictionless platens under confinement σ_c:
+// Δσ_yy = E/(1 − ν²)·Δε_yy, σ_xx = σ_c, on a randomly distorted mesh, to 1e-10.
+TEST(Fem, PatchTestOnADistortedMesh) {
+  scene::Scene s = fem_scene("bentheim", 10e-3, 20e-3, 2e-3, -50e6);
+  elastic(s);
+  s.loading.contact = scene::PlatenContact::frictionless;
+  GradientDamageSolver solver(s, {.stiffness_scale = {}, .mesh_distortion = 0.3});
+  const double strain = -1e-3;
+  load(solver, strain * 20e-3, 1);
+  const fem::Measures m = solver.measures();
+  const auto& p = s.model.parameters;
+  const double syy = -50e6 + p.E / (1 - p.nu * p.nu) * strain;
+  const double expected_force = syy * 10e-3;
+  const double szz = -50e6 + p.nu * (syy + 50e6);
+  const double sm = (-50e6 + syy + szz) / 3.0;
+  const double q = std::sqrt(1.5 * ((-50e6 - sm) * (-50e6 - sm) + (syy - sm) * (syy - sm) + (szz - sm) * (szz - sm)));
+  EXPECT_NEAR(m.axial_force / expected_force, 1.0, 1e-10);
+  EXPECT_NEAR(m.bottom_force / expected_force, 1.0, 1e-10);
+  EXPECT_NEAR(m.face_force / expected_force, 1.0, 1e-10);
+  EXPECT_NEAR(m.von_mises / q, 1.0, 1e-10);
+}
+
+// A hardening plastic step of the notched Bentheim specimen (Cam-Clay, no damage): the residual
+// falls quadratically, r_k+1 ≈ C r_k², until round-off.
+TEST(Fem, NewtonConvergesQuadraticallyInAPlasticStep) {
+  scene::Scene s = fem_scene("bentheim", 18.4e-3, 38.1e-3, 1e-3, -250e6);
+  s.geometry.notch = scene::Notch{2e-3, 2e-3};
+  s.model.options.damage = false;
+  s.model.damage.model = scene::NonlocalModel::none;
+  GradientDamageSolver solver(s);
+  const double H = 38.1e-3;
+  load(solver, -0.008 * H, 8);
+  const fem::NewtonReport r = solver.solve(-0.0085 * H, 1.0);
+  ASSERT_TRUE(r.converged) << r.failure;
+  std::printf("residual history:");
+  for (double v : r.residuals) std::printf(" %.3e", v);
+  std::printf("\n");
+  ASSERT_GE(r.residuals.size(), 3u);
+  // Rates over the iterations well above round-off (1e-11 of the first residual).
+  int checked = 0;
+  for (std::size_t k = 1; k + 1 < r.residuals.size(); ++k)
+    if (r.residuals[k + 1] > 1e-11 && r.residuals[k] < 0.1) {
+      EXPECT_GT(std::log(r.residuals[k + 1]) / std::log(r.residuals[k]), 1.7) << "iteration " << k;
+      ++checked;
+    }
+  EXPECT_GE(checked, 1);
+  EXPECT_GT(solver.measures().differential_stress, 0.0);
+}
+
+// The reaction equals (1/H)∫(σ_yy − σ_c)dΩ + σ_c W to Newton tolerance in a plastic, non-uniform
+// state; the face integral of σ_yy (cell averages) agrees to the discretisation error.
+TEST(Fem, ReactionEqualsTheIntegralOfAxialStress) {
+  scene::Scene s = fem_scene("bentheim", 18.4e-3, 38.1e-3, 1e-3, -250e6);
+  s.geometry.notch = scene::Notch{2e-3, 2e-3};
+  s.model.options.damage = false;
+  s.model.damage.model = scene::NonlocalModel::none;
+  GradientDamageSolver solver(s);
+  load(solver, -0.009 * 38.1e-3, 9);
+  const fem::Measures m = solver.measures();
+  std::printf("reaction %.9e, volume form %.9e, face integral %.9e N/m\n", m.axial_force, m.volume_force, m.face_force);
+  EXPECT_NEAR(m.volume_force / m.axial_force, 1.0, 1e-8);
+  EXPECT_NEAR(m.bottom_force / m.axial_force, 1.0, 1e-8);
+  EXPECT_NEAR(m.face_force / m.axial_force, 1.0, 0.02);
+}
+
+// The gradient equation ε̄ − l²∇²ε̄ = ε_eq: as l → 0, ε̄ tends to the projection of ε_eq, the
+// difference falling as l² (damage held off by a large κ0, so the fields decouple).
+TEST(Fem, NonlocalStrainTendsToTheLocalOneAsLengthVanishes) {
+  auto field = [](double l) {
+    scene::Scene s = fem_scene("bentheim", 18.4e-3, 38.1e-3, 1e-3, -250e6);
+    s.geometry.notch = scene::Notch{2e-3, 2e-3};
+    s.model.options.plasticity = false;
+    s.model.options.driver = material::DamageDriver::total;
+    s.model.parameters.kappa0 = 1.0;  // no damage: ε̄ only smooths ε_eq
+    s.model.damage.model = scene::NonlocalModel::gradient;
+    s.model.damage.length = l;
+    GradientDamageSolver solver(s);
+    load(solver, -0.002 * 38.1e-3, 1);
+    std::vector<double> v;
+    for (double x : {-7.0e-3, -3e-3, 0.0, 5e-3})
+      for (double y : {17e-3, 19.05e-3, 25e-3}) v.push_back(solver.nonlocal_strain_at(x, y));
+    return Eigen::Map<Eigen::VectorXd>(v.data(), Eigen::Index(v.size())).eval();
+  };
+  const Eigen::VectorXd limit = field(1e-9);
+  const double d1 = (field(2e-4) - limit).norm(), d2 = (field(1e-4) - limit).norm(), d3 = (field(5e-5) - limit).norm();
+  std::printf("|ebar_l - ebar_0| at l = 0.2, 0.1, 0.05 mm: %.3e %.3e %.3e (|ebar_0| %.3e)\n", d1, d2, d3, limit.norm());
+  EXPECT_NEAR(std::log2(d2 / d3), 2.0, 0.3);
+  EXPECT_LT(d3, 0.05 * limit.norm());
+}
+
+namespace {
+
+// The Peerlings et al. (1996) bar, x from the centre: weak zone |x| < 5 with E(1 − α), perfect
+// damage d = 1 − κ0/κ, ε_eq = ε, implicit gradient ē − l²ē'' = ε, uniform stress s.
+// Damaged: l²ē'' = (1 − β)ē with β = s/(E(x)κ0); undamaged: ē − l²ē'' = βκ0.
+// Unknowns: two constants per region, s and the damage front ξ; equations: ē'(0) = 0, ē'(L/2) = 0,
+// continuity of ē, ē' at the interfaces, ē(ξ) = κ0 and ∫ε = ΔL/2. Returns ē(0).
+struct PeerlingsBar {
+  double L = 100, W = 10, alpha = 0.1, E = 20000, kappa0 = 1e-4, l = 1;
+
+  struct Region {
+    double a, b, beta;
+    bool damaged;
+  };
+  // Basis of region r on [a, b]: two homogeneous solutions and their derivatives. Exponentials
+  // decaying from either end (never cosh of large arguments) keep the system well conditioned.
+  static void basis(const Region& r, double l, double x, double& f1, double& f2, double& g1, double& g2) {
+    if (r.damaged && r.beta > 1) {
+      const double w = std::sqrt(r.beta - 1) / l;
+      f1 = std::cos(w * (x - r.a)), f2 = std::sin(w * (x - r.a)), g1 = -w * f2, g2 = w * f1;
+      return;
+    }
+    const double k = (r.damaged ? std::sqrt(1 - r.beta) : 1.0) / l;
+    f1 = std::exp(-k * (x - r.a)), f2 = std::exp(-k * (r.b - x)), g1 = -k * f1, g2 = k * f2;
+  }
+  std::vector<Region> regions(double s, double xi) const {
+    const double bw = s / ((1 - alpha) * E * kappa0), bo = s / (E * kappa0), h = 0.5 * W, e = 0.5 * L;
+    if (xi <= h) return {{0, xi, bw, true}, {xi, h, bw, false}, {h, e, bo, false}};
+    return {{0, h, bw, true}, {h, xi, bo, true}, {xi, e, bo, false}};
+  }
+  // Constants of every region, and the profile and its integral of ε.
+  Eigen::VectorXd constants(const std::vector<Region>& R) const {
+    const int n = int(R.size());
+    Eigen::MatrixXd A = Eigen::MatrixXd::Zero(2 * n, 2 * n);
+    Eigen::VectorXd rhs = Eigen::VectorXd::Zero(2 * n);
+    double f1, f2, g1, g2;
+    basis(R[0], l, 0.0, f1, f2, g1, g2);
+    A(0, 0) = g1, A(0, 1) = g2;  // ē'(0) = 0
+    for (int k = 0; k + 1 < n; ++k) {
+      const double x = R[k].b;
+      basis(R[k], l, x, f1, f2, g1, g2);
+      A(1 + 2 * k, 2 * k) = f1, A(1 + 2 * k, 2 * k + 1) = f2, A(2 + 2 * k, 2 * k) = g1, A(2 + 2 * k, 2 * k + 1) = g2;
+      basis(R[k + 1], l, x, f1, f2, g1, g2);
+      A(1 + 2 * k, 2 * k + 2) = -f1, A(1 + 2 * k, 2 * k + 3) = -f2, A(2 + 2 * k, 2 * k + 2) = -g1,
+                    A(2 + 2 * k, 2 * k + 3) = -g2;
+      rhs(1 + 2 * k) = particular(R[k + 1]) - particular(R[k]);
+    }
+    basis(R[n - 1], l, R[n - 1].b, f1, f2, g1, g2);
+    A(2 * n - 1, 2 * n - 2) = g1, A(2 * n - 1, 2 * n - 1) = g2;  // ē'(L/2) = 0
+    return A.lu().solve(rhs);
+  }
+  double particular(const Region& r) const { return r.damaged ? 0.0 : r.beta * kappa0; }
+  double value(const std::vector<Region>& R, const Eigen::VectorXd& c, int k, double x) const {
+    double f1, f2, g1, g2;
+    basis(R[std::size_t(k)], l, x, f1, f2, g1, g2);
+    return particular(R[std::size_t(k)]) + c(2 * k) * f1 + c(2 * k + 1) * f2;
+  }
+  // ∫ε dx over the half bar: βē in damaged regions (Simpson, fine), βκ0 elsewhere.
+  double half_elongation(const std::vector<Region>& R, const Eigen::VectorXd& c) const {
+    double u = 0.0;
+    for (int k = 0; k < int(R.size()); ++k) {
+      const Region& r = R[std::size_t(k)];
+      if (!r.damaged) {
+        u += r.beta * kappa0 * (r.b - r.a);
+        continue;
+      }
+      const int n = 2000;
+      const double h = (r.b - r.a) / n;
+      double sum = value(R, c, k, r.a) + value(R, c, k, r.b);
+      for (int i = 1; i < n; ++i) sum += (i % 2 ? 4 : 2) * value(R, c, k, r.a + i * h);
+      u += r.beta * sum * h / 3.0;
+    }
+    return u;
+  }
+  double front_residual(double s, double xi) const {
+    const auto R = regions(s, xi);
+    return value(R, constants(R), xi <= 0.5 * W ? 0 : 1, xi) - kappa0;
+  }
+  // For a front ξ: the stress with ē(ξ) = κ0 above s_low. A damaged zone peaked at the centre
+  // needs β > 1 there (cos profile), so the branch starts just above s = E(1 − α)κ0 and s grows
+  // with ξ; the system has poles above the root, so the root is bracketed by steps growing
+  // geometrically from s_low and refined by bisection.
+  double stress_for_front(double xi, double s_low) const {
+    double lo = s_low, step = 1e-10 * s_low, hi = lo + step;
+    while (front_residual(hi, xi) < 0) lo = hi, step *= 2, hi = lo + step;
+    for (int it = 0; it < 80; ++it) {
+      const double mid = 0.5 * (lo + hi);
+      (front_residual(mid, xi) < 0 ? lo : hi) = mid;
+    }
+    return 0.5 * (lo + hi);
+  }
+  double elongation(double s, double xi) const {
+    const auto R = regions(s, xi);
+    return 2.0 * half_elongation(R, constants(R));
+  }
+  // Continuation along the front ξ until the elongation passes ΔL, then bisection on ξ.
+  double centre_strain(double target) const {
+    double xi = 0.01, s = stress_for_front(xi, (1 - alpha) * E * kappa0 * (1 + 1e-12));
+    while (true) {
+      const double xi_next = xi + 0.05, s_next = stress_for_front(xi_next, s);
+      if (elongation(s_next, xi_next) > target) {
+        double lo = xi, hi = xi_next, s_lo = s;
+        for (int it = 0; it < 50; ++it) {
+          const double mid = 0.5 * (lo + hi), s_mid = stress_for_front(mid, s_lo);
+          if (elongation(s_mid, mid) > target) hi = mid;
+          else lo = mid, s_lo = s_mid;
+        }
+        const auto R = regions(s_lo, lo);
+        return value(R, constants(R), 0, 0.0);
+      }
+      xi = xi_next, s = s_next;
+    }
+  }
+};
+
+scene::Scene peerlings_scene(double element) {
+  scene::Scene s = fem_scene("tuffeau", 1.0, 100.0, element, 0.0);
+  material::Parameters& p = s.model.parameters;
+  p.E = 20000, p.nu = 0.0, p.k = 1.0, p.a = 0.0, p.b = 0.0, p.kappa0 = 1e-4, p.theta = 1.0, p.kbar = 0.0;
+  s.model.options.plasticity = false;
+  s.model.options.driver = material::DamageDriver::total;
+  s.model.options.strain_reference = material::StrainReference::initial;
+  s.model.options.degradation = material::Degradation::linear;
+  s.model.damage.model = scene::NonlocalModel::gradient;
+  s.model.damage.length = 1.0;
+  s.loading.contact = scene::PlatenContact::frictionless;
+  s.fem->newton_tolerance = 1e-9;
+  s.fem->max_iterations = 50;
+  return s;
+}
+
+}  // namespace
+
+// The analytic solution reproduces the published centre strains (Peerlings et al. 1996).
+TEST(Fem, PeerlingsAnalyticSolutionMatchesThePublishedValues) {
+  const PeerlingsBar bar;
+  const double published[3][2] = {{0.01, 1.804702e-4}, {0.02, 1.027794e-3}, {0.05, 3.384597e-3}};
+  for (const auto& [elongation, centre] : published) {
+    const double e = bar.centre_strain(elongation);
+    std::printf("analytic: Delta L = %.2f: ebar(0) = %.6e (published %.6e)\n", elongation, e, centre);
+    EXPECT_NEAR(e / centre, 1.0, 1e-5);
+  }
+}
+
+// The 2D strip (ν = 0, so plane strain is exactly 1D) against the analytic ē(0): the error falls
+// under refinement at three meshes.
+TEST(Fem, PeerlingsBarConvergesToTheAnalyticSolution) {
+  const PeerlingsBar bar;
+  const double elongation = 0.02, exact = bar.centre_strain(elongation);
+  std::vector<double> errors;
+  for (double h : {1.0, 0.5, 0.25}) {
+    GradientDamageSolver solver(peerlings_scene(h), {.stiffness_scale = [](double, double y) {
+                                                       return std::abs(y - 50.0) < 5.0 ? 0.9 : 1.0;
+                                                     },
+                                                     .mesh_distortion = 0.0});
+    load(solver, elongation, 20);
+    errors.push_back(std::abs(solver.nonlocal_strain_at(0.0, 50.0) / exact - 1.0));
+    std::printf("h = %.2f: ebar(0) = %.6e, exact %.6e, error %.3e\n", h, solver.nonlocal_strain_at(0.0, 50.0), exact,
+                errors.back());
+  }
+  const double order = std::log2(errors[1] / errors[2]);
+  std::printf("observed orders %.2f, %.2f\n", std::log2(errors[0] / errors[1]), order);
+  EXPECT_LT(errors[2], errors[1]);
+  EXPECT_LT(errors[1], errors[0]);
+  EXPECT_GT(order, 1.0);
+  EXPECT_LT(errors[2], 0.01);
+}
+
+TEST(Fem, SceneWithoutFemSectionAndIntegralDamageAreInputErrors) {
+  scene::Scene s = fem_scene("bentheim", 10e-3, 20e-3, 2e-3, -50e6);
+  s.fem.reset();
+  EXPECT_THROW(GradientDamageSolver{s}, scene::InputError);
+  scene::Scene integral = fem_scene("bentheim", 10e-3, 20e-3, 2e-3, -50e6);
+  integral.model.damage.model = scene::NonlocalModel::integral;
+  EXPECT_THROW(GradientDamageSolver{integral}, scene::InputError);
+}
