@@ -57,6 +57,8 @@ int main(int argc, char** argv) {
   fem->add_option("--out", fem_out, "output directory (default out/<scene name>_fem)");
   fem->add_option("--threads", fem_threads, "assembly threads (default: all)");
   fem->add_flag("--no-figures", fem_no_figures, "skip the gnuplot figures");
+  bool fem_verbose = false;
+  fem->add_flag("--verbose", fem_verbose, "print the Newton residuals (u, nonlocal) of every load step");
 
   fs::path band_dir;
   std::vector<double> band_x = {-6e-3, 0.0, 6e-3};
@@ -93,7 +95,7 @@ int main(int argc, char** argv) {
                            : !s.output.directory.empty() ? s.output.directory / "fem"
                                                          : fs::path("out") / (s.name + "_fem");
       const bool figures = s.output.figures && !fem_no_figures;
-      const auto r = fem::run(s, {out, figures, CRUSHBAND_VERSION, fem_threads});
+      const auto r = fem::run(s, {out, figures, CRUSHBAND_VERSION, fem_threads, fem_verbose});
       std::cout << (r.stopped ? "stopped" : "finished") << ": " << s.name << " (FEM), " << r.cells << " cells, " << r.dofs
                 << " dofs, " << r.steps << " load steps (" << r.cuts << " cuts), " << r.newton_iterations
                 << " Newton iterations, gamma_a = " << 100.0 * r.final_strain << " %, " << r.wall_seconds << " s\n"

@@ -103,7 +103,10 @@ struct GradientDamageSolver::Impl {
         parameters(s.model.parameters),
         options(s.model.options),
         model(s.model.damage.model),
-        gradient(s.model.options.damage && s.model.damage.model == scene::NonlocalModel::gradient),
+        // The integral form is solved as its second-order approximation, the implicit gradient
+        // model with l² = A2 (MODEL.md §5): both read the same scene.
+        gradient(s.model.options.damage && (s.model.damage.model == scene::NonlocalModel::gradient ||
+                                            s.model.damage.model == scene::NonlocalModel::integral)),
         custom(std::move(c)),
         fe(FE_Q<2>(unsigned(settings.degree_displacement)), 2,
            gradient ? static_cast<const FiniteElement<2>&>(FE_Q<2>(unsigned(settings.degree_nonlocal)))
@@ -111,10 +114,10 @@ struct GradientDamageSolver::Impl {
            1),
         quadrature(unsigned(settings.degree_displacement) + 1),
         face_quadrature(unsigned(settings.degree_displacement) + 1) {
-    if (options.damage && (model == scene::NonlocalModel::integral))
+    if (model == scene::NonlocalModel::integral && (s.model.damage.length || s.model.damage.length_over_spacing))
       throw scene::InputError(s.file.string() +
-                              ": key 'damage.model' = \"integral\": the FEM reference solves \"gradient\", "
-                              "\"local\" or \"none\" (MODEL.md §5)");
+                              ": keys 'damage.l'/'damage.l_over_delta' belong to the gradient model; the integral "
+                              "model's length is the kernel's (l² = A2 = 5h²/36)");
     const scene::DamageSettings& d = s.model.damage;
     // Same default length as the SPH run: l² = A2 = 5h²/36 with h = k_h Δ of [sph], or of the mesh.
     const double h = s.sph ? s.sph->kh * s.sph->spacing : 1.5 * settings.element_size;
@@ -503,6 +506,7 @@ struct GradientDamageSolver::Impl {
         first_e = std::max(re, field_floor);
       }
       report.residuals.push_back(ru / first_u);
+      report.nonlocal_residuals.push_back(re / first_e);
       report.iterations = it;
       if (!std::isfinite(ru) || !std::isfinite(re)) {
         report.failure = "non-finite residual";

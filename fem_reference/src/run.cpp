@@ -1,5 +1,7 @@
 #include <algorithm>
 #include <chrono>
+#include <functional>
+#include <cstdio>
 #include <fstream>
 #include <iostream>
 #include <optional>
@@ -23,6 +25,50 @@ void write_pvd(const std::filesystem::path& file, const std::vector<std::pair<do
 
 }  // namespace
 
+LoadPathResult follow_load_path(GradientDamageSolver& solver, const scene::Scene& scene, double target,
+                                const std::function<bool(const NewtonReport&, double, double)>& on_step,
+                                bool verbose) {
+  const scene::FemSettings& f = *scene.fem;
+  const double H = scene.geometry.height, direction = target >= 0.0 ? 1.0 : -1.0;
+  LoadPathResult out;
+  double strain = solver.measures().axial_strain, step_size = f.initial_step;
+  int easy = 0;
+  while (direction * (target - strain) > std::abs(target) * 1e-12) {
+    const double d = direction * std::min(step_size, direction * (target - strain));
+    const NewtonReport r = solver.solve(-(strain + d) * H, std::abs(d) * H / scene.loading.platen_speed);
+    if (verbose) {
+      std::fprintf(stderr, "gamma_a %.6e + %.3e: %s after %d:", strain, d, r.converged ? "converged" : "failed", r.iterations);
+      for (std::size_t k = 0; k < r.residuals.size(); ++k)
+        std::fprintf(stderr, " (%.1e, %.1e)", r.residuals[k], r.nonlocal_residuals[k]);
+      std::fprintf(stderr, "%s%s\n", r.failure.empty() ? "" : " ", r.failure.c_str());
+    }
+    if (!r.converged) {
+      solver.reject();
+      ++out.cuts;
+      step_size = 0.5 * std::abs(d);
+      easy = 0;
+      if (step_size < f.min_step) {
+        char text[160];
+        std::snprintf(text, sizeof text, "load step below [fem] min_step = %.3g at gamma_a = %.6g (", f.min_step, strain);
+        out.diagnostic = text + r.failure + ")";
+        out.reached = strain;
+        return out;
+      }
+      continue;
+    }
+    solver.commit();
+    strain += d;
+    ++out.steps;
+    out.newton_iterations += r.iterations;
+    out.reached = strain;
+    if (!on_step(r, strain, d)) return out;
+    easy = r.iterations <= 4 ? easy + 1 : 0;
+    if (easy >= 3) step_size = std::min(1.5 * step_size, f.initial_step), easy = 0;
+  }
+  out.completed = true;
+  return out;
+}
+
 RunSummary run(const scene::Scene& scene, const RunOptions& o) {
   using clock = std::chrono::steady_clock;
   const auto start = clock::now();
@@ -30,11 +76,10 @@ RunSummary run(const scene::Scene& scene, const RunOptions& o) {
   std::filesystem::create_directories(o.out);
   std::ofstream(o.out / "scene.toml") << scene.text;
   GradientDamageSolver solver(scene);
-  const scene::FemSettings& f = *scene.fem;
   RunSummary summary;
   summary.dofs = solver.dofs();
   summary.cells = solver.cells();
-  const double H = scene.geometry.height, final_strain = scene.loading.final_strain;
+  const double final_strain = scene.loading.final_strain;
   const double output_interval = scene.sph ? scene.sph->output_interval : final_strain / 20.0;
 
   scene::CsvWriter curve(o.out / "curve.csv",
@@ -60,39 +105,28 @@ RunSummary run(const scene::Scene& scene, const RunOptions& o) {
   snapshot(0.0);
 
   std::optional<scene::InterruptGuard> interrupt(std::in_place);
-  double strain = 0.0, step_size = f.initial_step, next_output = output_interval;
-  int easy = 0;
-  while (strain < final_strain * (1.0 - 1e-12) && !interrupt->requested()) {
-    const double d = std::min(step_size, final_strain - strain);
-    const NewtonReport r = solver.solve(-(strain + d) * H, d * H / scene.loading.platen_speed);
-    if (!r.converged) {
-      solver.reject();
-      ++summary.cuts;
-      step_size = 0.5 * d;
-      easy = 0;
-      if (step_size < f.min_step) {
-        summary.stopped = true;
-        summary.diagnostic = "load step below [fem] min_step = " + std::to_string(f.min_step) + " at gamma_a = " +
-                             std::to_string(strain) + " (" + r.failure + ")";
-        break;
-      }
-      continue;
-    }
-    solver.commit();
-    strain += d;
-    ++summary.steps;
-    summary.newton_iterations += r.iterations;
-    record(summary.steps, r.iterations, d);
-    if (strain >= next_output * (1.0 - 1e-9)) {
-      snapshot(strain);
-      next_output += output_interval;
-    }
-    // Grow after three easy steps, never beyond the initial step.
-    easy = r.iterations <= 4 ? easy + 1 : 0;
-    if (easy >= 3) step_size = std::min(1.5 * step_size, f.initial_step), easy = 0;
-    std::cerr << "\rFEM step " << summary.steps << "  gamma_a " << 100.0 * strain << " %  Newton " << r.iterations
-              << "  dgamma " << d << "      " << std::flush;
-  }
+  double next_output = output_interval;
+  long step = 0;
+  const LoadPathResult path = follow_load_path(
+      solver, scene, final_strain,
+      [&](const NewtonReport& r, double strain, double d) {
+        record(++step, r.iterations, d);
+        if (strain >= next_output * (1.0 - 1e-9)) {
+          snapshot(strain);
+          next_output += output_interval;
+        }
+        if (!o.verbose)
+          std::cerr << "\rFEM step " << step << "  gamma_a " << 100.0 * strain << " %  Newton " << r.iterations
+                    << "  dgamma " << d << "      " << std::flush;
+        return !interrupt->requested();
+      },
+      o.verbose);
+  summary.steps = path.steps;
+  summary.newton_iterations = path.newton_iterations;
+  summary.cuts = path.cuts;
+  summary.stopped = !path.completed && !interrupt->requested();
+  summary.diagnostic = path.diagnostic;
+  const double strain = path.reached;
   summary.interrupted = interrupt->requested();
   interrupt.reset();
   std::cerr << "\n";

@@ -311,11 +311,73 @@ TEST(Fem, PeerlingsBarConvergesToTheAnalyticSolution) {
   EXPECT_LT(errors[2], 0.01);
 }
 
-TEST(Fem, SceneWithoutFemSectionAndIntegralDamageAreInputErrors) {
+TEST(Fem, SceneWithoutFemSectionOrWithAnIntegralLengthIsAnInputError) {
   scene::Scene s = fem_scene("bentheim", 10e-3, 20e-3, 2e-3, -50e6);
   s.fem.reset();
   EXPECT_THROW(GradientDamageSolver{s}, scene::InputError);
   scene::Scene integral = fem_scene("bentheim", 10e-3, 20e-3, 2e-3, -50e6);
   integral.model.damage.model = scene::NonlocalModel::integral;
+  integral.model.damage.length = 1e-3;
   EXPECT_THROW(GradientDamageSolver{integral}, scene::InputError);
+}
+
+namespace {
+
+// A bar of length 10 in tension (2D strip, ν = 0) with exponential softening (a = 0.99, b = 50)
+// and one weaker row of cells (E × 0.95) at mid-length (the row above the node nearest y = 5): mild enough that even the local model
+// does not snap back at the finest mesh (b·κ0·L/h ≥ 1 for h ≥ 0.05).
+scene::Scene softening_bar(double element, scene::NonlocalModel model) {
+  scene::Scene s = peerlings_scene(element);
+  s.geometry = {0.2, 10.0, std::nullopt};
+  s.model.parameters.a = 0.99;
+  s.model.parameters.b = 50.0;
+  s.model.damage.model = model;
+  s.model.damage.length = 0.5;
+  s.fem->initial_step = 1e-5;  // of γ_a: 30 steps to the end
+  s.fem->min_step = 1e-9;
+  if (model == scene::NonlocalModel::local) s.model.damage.length.reset();
+  return s;
+}
+
+// Equivalent width of the band, ∫(d − d_min) dy / (d_max − d_min), from the cell values: the
+// damage every point takes before localisation is the background, not the band.
+double damage_width(const GradientDamageSolver& solver) {
+  const auto cells = solver.cell_samples();
+  double integral = 0.0, peak = 0.0, floor = 1.0;
+  for (const auto& c : cells) peak = std::max(peak, c.damage), floor = std::min(floor, c.damage);
+  const double area = solver.width() * solver.height() / double(cells.size());
+  for (const auto& c : cells) integral += (c.damage - floor) * area;
+  return integral / solver.width() / (peak - floor);
+}
+
+}  // namespace
+
+// The mesh dependence the paper cites, shown and then cured: past the peak (ΔL = 1.2e-3, mean
+// strain 1.2 κ0), the local model's band is the weak row of cells (it shrinks with h), the
+// gradient model's converges (< 5 % between the finest two of three meshes). The local model is
+// run on coarser meshes: at h = 0.05 its band reaches d = 1 and the tangent becomes singular.
+TEST(Fem, GradientDamageBandConvergesUnderRefinementWhileTheLocalOneShrinks) {
+  for (auto model : {scene::NonlocalModel::local, scene::NonlocalModel::gradient}) {
+    std::vector<double> widths;
+    const bool local = model == scene::NonlocalModel::local;
+    for (double h : local ? std::vector<double>{0.4, 0.2, 0.1} : std::vector<double>{0.2, 0.1, 0.05}) {
+      const scene::Scene bar = softening_bar(h, model);
+      const double weak = std::floor(5.0 / h + 1e-9) * h;  // the lower node of the weak row
+      GradientDamageSolver solver(bar, {.stiffness_scale = [h, weak](double, double y) {
+                                                             return y >= weak && y < weak + h ? 0.95 : 1.0;
+                                                           },
+                                                           .mesh_distortion = 0.0});
+      load(solver, 1.2e-3, 48);
+      widths.push_back(damage_width(solver));
+      std::printf("%s, h = %.3f: damaged-zone width %.4f, max d %.3f\n", std::string(scene::to_string(model)).c_str(),
+                  h, widths.back(), solver.measures().max_damage);
+    }
+    if (local) {
+      EXPECT_LT(widths[2], 0.6 * widths[1]);
+      EXPECT_LT(widths[1], 0.6 * widths[0]);
+    } else {
+      EXPECT_NEAR(widths[2] / widths[1], 1.0, 0.05);
+      EXPECT_GT(widths[2], 0.5);  // of the order of l, not of h
+    }
+  }
 }

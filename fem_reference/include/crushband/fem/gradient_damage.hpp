@@ -35,7 +35,8 @@ struct CellSample {
 struct NewtonReport {
   bool converged = false;
   int iterations = 0;
-  std::vector<double> residuals;  // ‖R_u‖ relative to the step's first, per iteration
+  std::vector<double> residuals;           // ‖R_u‖ relative to the step's first, per iteration
+  std::vector<double> nonlocal_residuals;  // ‖R_ε̄‖ likewise
   std::string failure;            // why it did not converge
 };
 
@@ -74,6 +75,21 @@ class GradientDamageSolver {
   std::unique_ptr<Impl> impl_;
 };
 
+struct LoadPathResult {
+  bool completed = false;
+  long steps = 0, newton_iterations = 0, cuts = 0;
+  double reached = 0.0;    // γ_a of the last converged step
+  std::string diagnostic;  // why it stopped short
+};
+
+// Drives the top platen from the committed state to γ_a = target (negative: tension) in load
+// steps of [fem] initial_step, halved on a Newton failure down to min_step, grown by 1.5 after
+// three easy steps (≤ 4 iterations). on_step(report, γ_a, Δγ_a) runs after every converged step;
+// returning false stops the path there (Ctrl-C).
+LoadPathResult follow_load_path(GradientDamageSolver& solver, const scene::Scene& scene, double target,
+                                const std::function<bool(const NewtonReport&, double, double)>& on_step,
+                                bool verbose = false);
+
 // Threads for assembly (deal.II's WorkStream); 0: all cores.
 void set_threads(int threads);
 
@@ -81,7 +97,8 @@ struct RunOptions {
   std::filesystem::path out;
   bool figures = true;
   std::string version;
-  int threads = 0;  // 0: all
+  int threads = 0;       // 0: all
+  bool verbose = false;  // the Newton residual history of every load step on stderr
 };
 
 struct RunSummary {
