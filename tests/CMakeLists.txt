@@ -36,3 +36,7 @@ set_tests_properties(e2e.sph_scenes PROPERTIES LABELS e2e TIMEOUT 600)
 
 crushband_test(fem_tests fem/fem_test.cpp)
 target_link_libraries(fem_tests PRIVATE fem_reference)
+
+add_test(NAME long.default_scene
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/default_scene_long.sh $<TARGET_FILE:crushband> ${PROJECT_SOURCE_DIR}/cases)
+set_tests_properties(long.default_scene PROPERTIES LABELS long TIMEOUT 3600)

@@ -69,17 +69,30 @@ std::vector<double> sample_vertical_line(std::span<const double> x, std::span<co
   return out;
 }
 
+std::vector<double> sample_cells_on_vertical_line(std::span<const double> x, std::span<const double> y,
+                                                  std::span<const double> value, double x0, std::span<const double> s) {
+  std::vector<double> out(s.size(), 0.0);
+  for (std::size_t k = 0; k < s.size(); ++k) {
+    double best = INFINITY;
+    for (std::size_t i = 0; i < x.size(); ++i)
+      if (const double d = std::hypot(x[i] - x0, y[i] - s[k]); d < best) best = d, out[k] = value[i];
+  }
+  return out;
+}
+
 std::vector<BandSection> band_widths_of_run(const std::filesystem::path& run_dir, std::span<const double> xs) {
   const scene::Scene sc = scene::load_scene(run_dir / "scene.toml");
-  if (!sc.sph) throw std::runtime_error((run_dir / "scene.toml").string() + ": not an SPH run");
-  auto particles = scene::read_csv(run_dir / "final_particles.csv");
-  const double delta = sc.sph->spacing;
+  const bool fem = std::filesystem::exists(run_dir / "final_cells.csv");
+  if (fem ? !sc.fem : !sc.sph) throw std::runtime_error((run_dir / "scene.toml").string() + ": no section for this run");
+  const auto data = scene::read_csv(run_dir / (fem ? "final_cells.csv" : "final_particles.csv"));
+  const double spacing = fem ? sc.fem->element_size : sc.sph->spacing;
   std::vector<double> s;
-  for (double y = 0.0; y <= sc.geometry.height; y += 0.25 * delta) s.push_back(y);
+  for (double y = 0.0; y <= sc.geometry.height; y += 0.25 * spacing) s.push_back(y);
   std::vector<BandSection> out;
   for (double x0 : xs) {
-    const auto f = sample_vertical_line(particles.at("x"), particles.at("y"), particles.at("eps_acc_p"),
-                                        sc.sph->kh * delta, x0, s);
+    const auto f = fem ? sample_cells_on_vertical_line(data.at("x"), data.at("y"), data.at("eps_acc_p"), x0, s)
+                       : sample_vertical_line(data.at("x"), data.at("y"), data.at("eps_acc_p"), sc.sph->kh * spacing,
+                                              x0, s);
     out.push_back({x0, fit_gaussian(s, f)});
   }
   return out;

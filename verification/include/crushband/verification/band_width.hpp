@@ -27,8 +27,14 @@ struct BandSection {
   GaussianFit fit;
 };
 
-// The band across the vertical lines x ∈ xs at the end of an SPH run in `run_dir` (its
-// scene.toml and final_particles.csv), sampled every Δ/4 over the specimen height with h = k_h Δ.
+// The band across the vertical lines x ∈ xs at the end of a run in `run_dir` (its scene.toml and
+// final_particles.csv of an SPH run, or final_cells.csv of an FEM run), sampled every Δ/4 (SPH,
+// kernel interpolation with h = k_h Δ) or every element_size/4 (FEM, the value of the cell at the
+// point) over the specimen height.
 std::vector<BandSection> band_widths_of_run(const std::filesystem::path& run_dir, std::span<const double> xs);
+
+// The value of the nearest cell centre at each (x0, s_k): point evaluation of cell data.
+std::vector<double> sample_cells_on_vertical_line(std::span<const double> x, std::span<const double> y,
+                                                  std::span<const double> value, double x0, std::span<const double> s);
 
 }  // namespace crushband::verification
