@@ -109,12 +109,18 @@ int main(int argc, char** argv) {
       }
     } else if (*band) {
       double sum = 0.0;
+      int found = 0;
       for (const auto& b : verification::band_widths_of_run(band_dir, band_x)) {
+        if (!b.fit.found) {
+          std::cout << "x = " << b.x * 1e3 << " mm: no plastic strain on this section\n";
+          continue;
+        }
         std::cout << "x = " << b.x * 1e3 << " mm: FWHM " << b.fit.fwhm * 1e3 << " mm, centre y = " << b.fit.centre * 1e3
                   << " mm, peak eps_acc^p " << b.fit.amplitude << ", rms misfit " << b.fit.rms_misfit << "\n";
         sum += b.fit.fwhm;
+        ++found;
       }
-      std::cout << "mean FWHM over " << band_x.size() << " sections: " << sum / double(band_x.size()) * 1e3 << " mm\n";
+      if (found) std::cout << "mean FWHM over " << found << " sections: " << sum / found * 1e3 << " mm\n";
     } else if (*bench) {
       const auto s = scene::load_scene(bench_file);
       const double one = sph::particle_steps_per_second(s, bench_steps, 1);

@@ -43,3 +43,8 @@ TEST(BandWidth, KernelSamplingOfABandAddsTheKernelVariance) {
   EXPECT_NEAR(g.sigma, expected, 0.02 * expected);
   EXPECT_NEAR(g.centre, 20e-3, 1e-6);
 }
+
+TEST(BandWidth, NoPeakNoBand) {
+  const std::vector<double> s = {0.0, 1.0, 2.0, 3.0, 4.0}, f(5, 0.0);
+  EXPECT_FALSE(fit_gaussian(s, f).found);
+}

@@ -15,6 +15,7 @@ GaussianFit fit_gaussian(std::span<const double> s, std::span<const double> f) {
   if (s.size() != f.size() || s.size() < 4) throw std::invalid_argument("fit_gaussian: need ≥ 4 samples");
   const std::size_t n = s.size();
   const std::size_t peak = std::size_t(std::max_element(f.begin(), f.end()) - f.begin());
+  if (!(f[peak] > 0.0)) return {};
   std::size_t above = 0;
   for (double v : f) above += v > 0.5 * f[peak];
   Eigen::Vector3d p(f[peak], s[peak], std::max(double(above) * std::abs(s[1] - s[0]) / 2.3548, 1e-12));
@@ -47,7 +48,7 @@ GaussianFit fit_gaussian(std::span<const double> s, std::span<const double> f) {
       lambda *= 4.0;
     }
   }
-  GaussianFit fit{p(0), p(1), std::abs(p(2)), 2.0 * std::sqrt(2.0 * std::log(2.0)) * std::abs(p(2)), 0.0};
+  GaussianFit fit{p(0), p(1), std::abs(p(2)), 2.0 * std::sqrt(2.0 * std::log(2.0)) * std::abs(p(2)), 0.0, true};
   fit.rms_misfit = std::sqrt(r.squaredNorm() / double(n)) / std::abs(fit.amplitude);
   return fit;
 }

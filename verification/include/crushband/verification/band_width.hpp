@@ -11,9 +11,11 @@ struct GaussianFit {
   double amplitude = 0.0, centre = 0.0, sigma = 0.0;
   double fwhm = 0.0;      // 2√(2 ln 2)·σ
   double rms_misfit = 0.0;  // of the fit, relative to the amplitude
+  bool found = false;       // false when the samples carry no positive peak (no band to fit)
 };
 
-// Least squares (Levenberg–Marquardt) from the sample maximum and its half-width.
+// Least squares (Levenberg–Marquardt) from the sample maximum and its half-width; samples without
+// a positive maximum give found = false.
 GaussianFit fit_gaussian(std::span<const double> s, std::span<const double> f);
 
 // Shepard-normalised Wendland C2 interpolation of particle values (x, y, value) at the points
