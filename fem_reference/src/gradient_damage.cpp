@@ -87,7 +87,7 @@ struct GradientDamageSolver::Impl {
   AffineConstraints<double> hanging, increment_constraints;
   SparsityPattern sparsity;
   SparseMatrix<double> tangent;
-  Vector<double> solution, committed_solution, residual, full_residual;
+  Vector<double> solution, committed_solution, residual, full_residual, committed_full_residual;
   std::vector<bool> is_nonlocal_dof, is_uy_dof, top_y_dof, bottom_y_dof;
   std::vector<double> support_y;  // y of each dof's support point
 
@@ -192,7 +192,8 @@ struct GradientDamageSolver::Impl {
     DoFTools::make_sparsity_pattern(dof_handler, dsp, increment_constraints, false);
     sparsity.copy_from(dsp);
     tangent.reinit(sparsity);
-    for (auto* v : {&solution, &committed_solution, &residual, &full_residual}) v->reinit(dof_handler.n_dofs());
+    for (auto* v : {&solution, &committed_solution, &residual, &full_residual, &committed_full_residual})
+      v->reinit(dof_handler.n_dofs());
 
     // Which dofs are ε̄, and which are u_y on each platen (for the reactions).
     is_nonlocal_dof.assign(dof_handler.n_dofs(), false);
@@ -558,6 +559,7 @@ NewtonReport GradientDamageSolver::solve(double top_displacement, double dt) {
 void GradientDamageSolver::commit() {
   impl_->history = impl_->iterate;
   impl_->committed_solution = impl_->solution;
+  impl_->committed_full_residual = impl_->full_residual;
   impl_->committed_top_displacement = impl_->top_displacement;
 }
 
@@ -572,9 +574,9 @@ Measures GradientDamageSolver::measures() const {
   Measures out;
   const double W = m.scene.geometry.width, sigma_c = m.scene.loading.confining;
   double top_reaction = 0.0, bottom_reaction = 0.0;
-  for (types::global_dof_index i = 0; i < m.full_residual.size(); ++i) {
-    if (m.top_y_dof[i]) top_reaction += m.full_residual(i);
-    if (m.bottom_y_dof[i]) bottom_reaction += m.full_residual(i);
+  for (types::global_dof_index i = 0; i < m.committed_full_residual.size(); ++i) {
+    if (m.top_y_dof[i]) top_reaction += m.committed_full_residual(i);
+    if (m.bottom_y_dof[i]) bottom_reaction += m.committed_full_residual(i);
   }
   const double H = m.scene.geometry.height;
   out.axial_strain = -m.committed_top_displacement / H;
