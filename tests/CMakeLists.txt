@@ -40,3 +40,7 @@ target_link_libraries(fem_tests PRIVATE fem_reference)
 add_test(NAME long.default_scene
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/default_scene_long.sh $<TARGET_FILE:crushband> ${PROJECT_SOURCE_DIR}/cases)
 set_tests_properties(long.default_scene PROPERTIES LABELS long TIMEOUT 3600)
+
+add_test(NAME e2e.fem_run
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/fem_run.sh $<TARGET_FILE:crushband> ${PROJECT_SOURCE_DIR}/cases)
+set_tests_properties(e2e.fem_run PROPERTIES LABELS e2e TIMEOUT 300)

@@ -19,6 +19,9 @@
 #include <deal.II/grid/tria.h>
 #include <deal.II/lac/affine_constraints.h>
 #include <deal.II/lac/dynamic_sparsity_pattern.h>
+#include <deal.II/lac/precondition.h>
+#include <deal.II/lac/solver_cg.h>
+#include <deal.II/lac/solver_control.h>
 #include <deal.II/lac/sparse_direct.h>
 #include <deal.II/lac/sparse_matrix.h>
 #include <deal.II/lac/vector.h>
@@ -89,6 +92,13 @@ struct GradientDamageSolver::Impl {
   SparseMatrix<double> tangent;
   Vector<double> solution, committed_solution, residual, full_residual, committed_full_residual;
   std::vector<bool> is_nonlocal_dof, is_uy_dof, top_y_dof, bottom_y_dof;
+
+  // Continuous Q1 field for the L2 projection of quadrature-point data to nodes (output).
+  FE_Q<2> projection_fe{1};
+  DoFHandler<2> projection_dofs;
+  AffineConstraints<double> projection_constraints;
+  SparsityPattern projection_sparsity;
+  SparseMatrix<double> projection_mass;
   std::vector<double> support_y;  // y of each dof's support point
 
   // Quadrature-point history (step-44): committed states, the current iterate, per-point E scale
@@ -194,6 +204,30 @@ struct GradientDamageSolver::Impl {
     tangent.reinit(sparsity);
     for (auto* v : {&solution, &committed_solution, &residual, &full_residual, &committed_full_residual})
       v->reinit(dof_handler.n_dofs());
+
+    projection_dofs.reinit(triangulation);
+    projection_dofs.distribute_dofs(projection_fe);
+    projection_constraints.clear();
+    DoFTools::make_hanging_node_constraints(projection_dofs, projection_constraints);
+    projection_constraints.close();
+    {
+      DynamicSparsityPattern p(projection_dofs.n_dofs());
+      DoFTools::make_sparsity_pattern(projection_dofs, p, projection_constraints, false);
+      projection_sparsity.copy_from(p);
+      projection_mass.reinit(projection_sparsity);
+      FEValues<2> v(projection_fe, quadrature, update_values | update_JxW_values);
+      FullMatrix<double> local(projection_fe.n_dofs_per_cell(), projection_fe.n_dofs_per_cell());
+      std::vector<types::global_dof_index> dofs(projection_fe.n_dofs_per_cell());
+      for (const auto& cell : projection_dofs.active_cell_iterators()) {
+        v.reinit(cell);
+        local = 0.0;
+        for (unsigned q = 0; q < quadrature.size(); ++q)
+          for (unsigned i = 0; i < local.m(); ++i)
+            for (unsigned j = 0; j < local.n(); ++j) local(i, j) += v.shape_value(i, q) * v.shape_value(j, q) * v.JxW(q);
+        cell->get_dof_indices(dofs);
+        projection_constraints.distribute_local_to_global(local, dofs, projection_mass);
+      }
+    }
 
     // Which dofs are ε̄, and which are u_y on each platen (for the reactions).
     is_nonlocal_dof.assign(dof_handler.n_dofs(), false);
@@ -534,6 +568,43 @@ struct GradientDamageSolver::Impl {
     return report;
   }
 
+  // L2 projection of a quadrature-point quantity onto continuous Q1 nodal values.
+  Vector<double> project(const std::function<double(const material::State&)>& f) const {
+    Vector<double> rhs(projection_dofs.n_dofs()), nodal(projection_dofs.n_dofs());
+    FEValues<2> v(projection_fe, quadrature, update_values | update_JxW_values);
+    Vector<double> local(projection_fe.n_dofs_per_cell());
+    std::vector<types::global_dof_index> dofs(projection_fe.n_dofs_per_cell());
+    for (const auto& cell : projection_dofs.active_cell_iterators()) {
+      v.reinit(cell);
+      local = 0.0;
+      const std::size_t first = cell->active_cell_index() * quadrature.size();
+      for (unsigned q = 0; q < quadrature.size(); ++q)
+        for (unsigned i = 0; i < local.size(); ++i) local(i) += v.shape_value(i, q) * f(history[first + q]) * v.JxW(q);
+      cell->get_dof_indices(dofs);
+      projection_constraints.distribute_local_to_global(local, dofs, rhs);
+    }
+    SolverControl control(1000, 1e-14 * rhs.l2_norm() + 1e-300);
+    SolverCG<Vector<double>> cg(control);
+    PreconditionSSOR<SparseMatrix<double>> ssor;
+    ssor.initialize(projection_mass, 1.2);
+    cg.solve(projection_mass, nodal, rhs, ssor);
+    projection_constraints.distribute(nodal);
+    return nodal;
+  }
+
+  static const std::vector<std::pair<std::string, std::function<double(const material::State&)>>>& output_fields() {
+    static const std::vector<std::pair<std::string, std::function<double(const material::State&)>>> fields = {
+        {"damage", [](const material::State& s) { return s.damage; }},
+        {"kappa", [](const material::State& s) { return s.kappa; }},
+        {"pc", [](const material::State& s) { return s.pc; }},
+        {"eps_acc_p", [](const material::State& s) { return s.accumulated_plastic_strain; }},
+        {"stress_xx", [](const material::State& s) { return s.stress(0, 0); }},
+        {"stress_yy", [](const material::State& s) { return s.stress(1, 1); }},
+        {"stress_zz", [](const material::State& s) { return s.stress(2, 2); }},
+        {"stress_xy", [](const material::State& s) { return s.stress(0, 1); }}};
+    return fields;
+  }
+
   // Cell values of the state (averages over the cell's points) for output and sampling.
   double cell_average(const typename Triangulation<2>::active_cell_iterator& cell,
                       const std::function<double(const material::State&)>& f) const {
@@ -650,6 +721,15 @@ void set_threads(int threads) {
   MultithreadInfo::set_thread_limit(threads > 0 ? unsigned(threads) : numbers::invalid_unsigned_int);
 }
 
+std::vector<double> GradientDamageSolver::nodal_field(const std::string& name) const {
+  for (const auto& [field, f] : Impl::output_fields())
+    if (field == name) {
+      const Vector<double> v = impl_->project(f);
+      return {v.begin(), v.end()};
+    }
+  throw std::invalid_argument("no output field '" + name + "'");
+}
+
 std::size_t GradientDamageSolver::dofs() const { return impl_->dof_handler.n_dofs(); }
 std::size_t GradientDamageSolver::cells() const { return impl_->triangulation.n_active_cells(); }
 double GradientDamageSolver::width() const { return impl_->scene.geometry.width; }
@@ -664,21 +744,11 @@ void GradientDamageSolver::write_vtu(const std::filesystem::path& file) const {
       DataComponentInterpretation::component_is_part_of_vector, DataComponentInterpretation::component_is_part_of_vector,
       DataComponentInterpretation::component_is_scalar};
   out.add_data_vector(m.committed_solution, names, DataOut<2>::type_dof_data, kinds);
-  const std::vector<std::pair<std::string, std::function<double(const material::State&)>>> fields = {
-      {"damage", [](const material::State& s) { return s.damage; }},
-      {"kappa", [](const material::State& s) { return s.kappa; }},
-      {"pc", [](const material::State& s) { return s.pc; }},
-      {"eps_acc_p", [](const material::State& s) { return s.accumulated_plastic_strain; }},
-      {"stress_xx", [](const material::State& s) { return s.stress(0, 0); }},
-      {"stress_yy", [](const material::State& s) { return s.stress(1, 1); }},
-      {"stress_zz", [](const material::State& s) { return s.stress(2, 2); }},
-      {"stress_xy", [](const material::State& s) { return s.stress(0, 1); }}};
-  std::vector<Vector<double>> cell_data(fields.size(), Vector<double>(m.triangulation.n_active_cells()));
-  for (std::size_t k = 0; k < fields.size(); ++k) {
-    for (const auto& cell : m.triangulation.active_cell_iterators())
-      cell_data[k](cell->active_cell_index()) = m.cell_average(cell, fields[k].second);
-    out.add_data_vector(cell_data[k], fields[k].first, DataOut<2>::type_cell_data);
-  }
+  // The material state projected to nodes (L2, continuous Q1), one field each.
+  std::vector<Vector<double>> nodal;
+  for (const auto& [name, f] : Impl::output_fields()) nodal.push_back(m.project(f));
+  for (std::size_t k = 0; k < nodal.size(); ++k)
+    out.add_data_vector(m.projection_dofs, nodal[k], Impl::output_fields()[k].first);
   out.build_patches(unsigned(m.settings.degree_displacement));
   std::ofstream vtu(file);
   out.write_vtu(vtu);

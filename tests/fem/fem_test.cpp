@@ -73,6 +73,9 @@ TEST(Fem, PatchTestOnADistortedMesh) {
   EXPECT_NEAR(m.bottom_force / expected_force, 1.0, 1e-10);
   EXPECT_NEAR(m.face_force / expected_force, 1.0, 1e-10);
   EXPECT_NEAR(m.von_mises / q, 1.0, 1e-10);
+  // The L2 projection to nodes reproduces the uniform stress at every node.
+  for (double v : solver.nodal_field("stress_yy")) EXPECT_NEAR(v / syy, 1.0, 1e-10);
+  for (double v : solver.nodal_field("stress_xx")) EXPECT_NEAR(v / -50e6, 1.0, 1e-10);
 }
 
 // A hardening plastic step of the notched Bentheim specimen (Cam-Clay, no damage): the residual

@@ -64,6 +64,9 @@ class GradientDamageSolver {
   double accumulated_plastic_strain_at(double x, double y) const;  // cell value around (x, y)
   double damage_at(double x, double y) const;
   std::vector<CellSample> cell_samples() const;
+  // A state field of the output (damage, kappa, pc, eps_acc_p, stress_xx/yy/zz/xy) projected to
+  // the nodes of a continuous Q1 field (L2), as the VTU files carry it.
+  std::vector<double> nodal_field(const std::string& name) const;
   std::size_t dofs() const;
   std::size_t cells() const;
   double width() const;

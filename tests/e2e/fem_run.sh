@@ -1,0 +1,24 @@
+#!/usr/bin/env bash
+# End-to-end: `crushband fem` on a coarse, short version of the default scene writes the curve,
+# the VTU series with its pvd index, the cell table and the figures; bad [fem] values exit 2.
+set -euo pipefail
+exe=$1 cases=$2 out=$(mktemp -d)
+trap 'rm -rf "$out"' EXIT
+sed -e 's/^element_size = 0.5e-3 .*/element_size = 2.0e-3/' -e 's/^final_strain = 0.018 .*/final_strain = 0.002/' \
+  "$cases/bentheim_notched.toml" > "$out/coarse.toml"
+"$exe" fem "$out/coarse.toml" --out "$out/fem" > "$out/fem.log" 2>&1
+for f in curve.csv solution.pvd solution_0.vtu final_cells.csv force_strain.png final_state.png; do
+  [ -s "$out/fem/$f" ] || { echo "no $f"; cat "$out/fem.log"; exit 1; }
+done
+rows=$(($(wc -l < "$out/fem/curve.csv") - 1))
+[ "$rows" -ge 2 ] || { echo "curve has $rows rows"; exit 1; }
+grep -q 'Name="eps_acc_p"' "$out/fem/solution_0.vtu" || { echo "no eps_acc_p in the VTU"; exit 1; }
+echo "ok: fem run ($(grep finished "$out/fem.log"))"
+sed -e 's/^degree_displacement = 2/degree_displacement = 7/' "$cases/bentheim_notched.toml" > "$out/bad_fem.toml"
+set +e
+msg=$("$exe" fem "$out/bad_fem.toml" --out "$out/bad" 2>&1)
+rc=$?
+set -e
+[ "$rc" -eq 2 ] || { echo "bad [fem] exited $rc: $msg"; exit 1; }
+echo "$msg" | grep -qF "bad_fem.toml: key 'fem.degree_displacement' = 7" || { echo "unclear error: $msg"; exit 1; }
+echo "ok: rejected ($msg)"
