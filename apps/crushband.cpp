@@ -1,5 +1,6 @@
 // crushband: command-line entry points. Each subcommand parses its options and calls a library.
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <filesystem>
 #include <iostream>
 
@@ -10,6 +11,7 @@
 #include "crushband/sph/run.hpp"
 #include "crushband/sph/solver.hpp"
 #include "crushband/verification/band_width.hpp"
+#include "crushband/verification/compare.hpp"
 #include "crushband/verification/material_point_driver.hpp"
 
 namespace fs = std::filesystem;
@@ -66,6 +68,12 @@ int main(int argc, char** argv) {
   band->add_option("DIR", band_dir, "output directory of crushband run")->required();
   band->add_option("--x", band_x, "x of the vertical sections [m] (default -6e-3 0 6e-3)");
 
+  fs::path compare_a, compare_b, compare_plot;
+  auto* compare = app.add_subcommand("compare", "Peak, strain at peak and RMS distance of two curve.csv files (SPH or FEM)");
+  compare->add_option("A", compare_a, "first curve.csv")->required();
+  compare->add_option("B", compare_b, "second curve.csv")->required();
+  compare->add_option("--plot", compare_plot, "PNG with both curves (gnuplot)");
+
   CLI11_PARSE(app, argc, argv);
   try {
     if (*run) {
@@ -106,6 +114,23 @@ int main(int argc, char** argv) {
       if (r.stopped) {
         std::cerr << "crushband: FEM stopped: " << r.diagnostic << " (the curve is kept)\n";
         return 5;
+      }
+    } else if (*compare) {
+      const auto c = verification::compare_curves(verification::read_curve(compare_a), verification::read_curve(compare_b));
+      std::cout << "peak q_d: A " << c.peak_a * 1e-6 << " MPa at gamma_a = " << 100.0 * c.strain_at_peak_a << " %, B "
+                << c.peak_b * 1e-6 << " MPa at " << 100.0 * c.strain_at_peak_b << " %; (A - B)/B = "
+                << 100.0 * c.relative_peak_difference << " %\n"
+                << "RMS distance over gamma_a = " << 100.0 * c.common_from << " ... " << 100.0 * c.common_to
+                << " %: " << c.rms_distance * 1e-6 << " MPa\n";
+      if (!compare_plot.empty()) {
+        // Run folders name the curves ('_' would be a subscript in gnuplot's enhanced text).
+        auto label = [](const fs::path& csv) {
+          std::string name = fs::absolute(csv).parent_path().filename().string();
+          std::replace(name.begin(), name.end(), '_', ' ');
+          return name;
+        };
+        verification::plot_curves(compare_plot, compare_a, label(compare_a), compare_b, label(compare_b));
+        std::cout << "wrote " << compare_plot.string() << "\n";
       }
     } else if (*band) {
       double sum = 0.0;

@@ -18,7 +18,8 @@ crushband_test(scene_tests scene/input_validation_test.cpp scene/scene_test.cpp)
 target_compile_definitions(scene_tests PRIVATE CRUSHBAND_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(scene_tests PRIVATE scene)
 
-crushband_test(verification_tests verification/material_point_driver_test.cpp verification/band_width_test.cpp)
+crushband_test(verification_tests verification/material_point_driver_test.cpp verification/band_width_test.cpp
+  verification/compare_test.cpp)
 target_link_libraries(verification_tests PRIVATE verification)
 
 add_test(NAME e2e.point_cases
