@@ -1,10 +1,10 @@
 // crushband: command-line entry points. Each subcommand parses its options and calls a library.
 #include <CLI/CLI.hpp>
-#include <algorithm>
 #include <filesystem>
 #include <iostream>
 
 #include "crushband/fem/gradient_damage.hpp"
+#include "crushband/scene/gnuplot.hpp"
 #include "crushband/scene/input.hpp"
 #include "crushband/scene/point_case.hpp"
 #include "crushband/scene/scene.hpp"
@@ -123,12 +123,8 @@ int main(int argc, char** argv) {
                 << "RMS distance over gamma_a = " << 100.0 * c.common_from << " ... " << 100.0 * c.common_to
                 << " %: " << c.rms_distance * 1e-6 << " MPa\n";
       if (!compare_plot.empty()) {
-        // Run folders name the curves ('_' would be a subscript in gnuplot's enhanced text).
-        auto label = [](const fs::path& csv) {
-          std::string name = fs::absolute(csv).parent_path().filename().string();
-          std::replace(name.begin(), name.end(), '_', ' ');
-          return name;
-        };
+        // Run folders name the curves.
+        auto label = [](const fs::path& csv) { return scene::plain_text(fs::absolute(csv).parent_path().filename().string()); };
         verification::plot_curves(compare_plot, compare_a, label(compare_a), compare_b, label(compare_b));
         std::cout << "wrote " << compare_plot.string() << "\n";
       }

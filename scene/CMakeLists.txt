@@ -7,6 +7,7 @@ add_library(scene
   src/hdf5.cpp
   src/interrupt.cpp
   src/particle_snapshots.cpp
+  src/pvd.cpp
   src/scene.cpp)
 add_library(crushband::scene ALIAS scene)
 target_include_directories(scene PUBLIC include)

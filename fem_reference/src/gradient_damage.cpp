@@ -30,7 +30,6 @@
 
 #include <cmath>
 #include <fstream>
-#include <random>
 #include <set>
 
 #include "crushband/material/damage.hpp"
@@ -62,9 +61,7 @@ Tensor2 embed(const SymmetricTensor<2, 2>& e) {
 }
 
 bool in_notch(const scene::Geometry& g, const Point<2>& c) {
-  if (!g.notch) return false;
-  const double inward = 0.5 * g.width - std::abs(c[0]);
-  return inward < g.notch->depth * (1.0 - std::abs(c[1] - 0.5 * g.height) / (0.5 * g.notch->height));
+  return g.notch && scene::in_notch(*g.notch, 0.5 * g.width - std::abs(c[0]), c[1], 0.5 * g.height);
 }
 
 }  // namespace
@@ -128,13 +125,9 @@ struct GradientDamageSolver::Impl {
       throw scene::InputError(s.file.string() +
                               ": keys 'damage.l'/'damage.l_over_delta' belong to the gradient model; the integral "
                               "model's length is the kernel's (l² = A2 = 5h²/36)");
-    const scene::DamageSettings& d = s.model.damage;
-    // Same default length as the SPH run: l² = A2 = 5h²/36 with h = k_h Δ of [sph], or of the mesh.
-    const double h = s.sph ? s.sph->kh * s.sph->spacing : 1.5 * settings.element_size;
+    // Same default length as the SPH run: h = k_h Δ of [sph], or 1.5 × the element size.
     const double spacing = s.sph ? s.sph->spacing : settings.element_size;
-    l2 = d.length ? *d.length * *d.length
-         : d.length_over_spacing ? std::pow(*d.length_over_spacing * spacing, 2)
-                                 : 5.0 * h * h / 36.0;
+    l2 = scene::gradient_length_squared(s.model.damage, spacing, s.sph ? s.sph->kh * spacing : 1.5 * spacing);
     make_mesh();
     setup_system();
   }
@@ -263,16 +256,12 @@ struct GradientDamageSolver::Impl {
     history.clear();
     history.reserve(points);
     stiffness_scale.assign(points, 1.0);
-    std::mt19937_64 random(scene.heterogeneity ? scene.heterogeneity->seed : 0);
-    std::normal_distribution<double> normal(0.0, 1.0);
+    const std::vector<double> pc0 = scene::preconsolidation_field(scene, points);
     FEValues<2> values(fe, quadrature, update_quadrature_points);
     for (const auto& cell : dof_handler.active_cell_iterators()) {
       values.reinit(cell);
       for (unsigned q = 0; q < quadrature.size(); ++q) {
-        const double pc0 = scene.heterogeneity
-                               ? parameters.pc0 * (1.0 + scene.heterogeneity->relative_sd * normal(random))
-                               : parameters.pc0;
-        history.push_back(material::initial_state(parameters, scene.loading.confining, pc0));
+        history.push_back(material::initial_state(parameters, scene.loading.confining, pc0[history.size()]));
         if (custom.stiffness_scale) {
           const Point<2>& x = values.quadrature_point(q);
           stiffness_scale[history.size() - 1] = custom.stiffness_scale(x[0], x[1]);

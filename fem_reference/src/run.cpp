@@ -1,4 +1,3 @@
-#include <algorithm>
 #include <chrono>
 #include <functional>
 #include <cstdio>
@@ -10,20 +9,9 @@
 #include "crushband/scene/csv.hpp"
 #include "crushband/scene/gnuplot.hpp"
 #include "crushband/scene/interrupt.hpp"
+#include "crushband/scene/pvd.hpp"
 
 namespace crushband::fem {
-
-namespace {
-
-void write_pvd(const std::filesystem::path& file, const std::vector<std::pair<double, std::string>>& entries) {
-  std::ofstream out(file);
-  out << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n<Collection>\n";
-  for (const auto& [strain, name] : entries)
-    out << "  <DataSet timestep=\"" << strain << "\" file=\"" << name << "\"/>\n";
-  out << "</Collection>\n</VTKFile>\n";
-}
-
-}  // namespace
 
 LoadPathResult follow_load_path(GradientDamageSolver& solver, const scene::Scene& scene, double target,
                                 const std::function<bool(const NewtonReport&, double, double)>& on_step,
@@ -99,7 +87,7 @@ RunSummary run(const scene::Scene& scene, const RunOptions& o) {
     const std::string name = "solution_" + std::to_string(outputs.size()) + ".vtu";
     solver.write_vtu(o.out / name);
     outputs.emplace_back(strain, name);
-    write_pvd(o.out / "solution.pvd", outputs);
+    scene::write_pvd(o.out / "solution.pvd", outputs);
   };
   record(0, 0, 0.0);
   snapshot(0.0);
@@ -136,8 +124,7 @@ RunSummary run(const scene::Scene& scene, const RunOptions& o) {
     for (const CellSample& c : solver.cell_samples()) cells.row({c.x, c.y, c.accumulated_plastic_strain, c.damage, c.pc, c.kappa});
   }
   if (o.figures) {
-    std::string name = scene.name;
-    std::replace(name.begin(), name.end(), '_', ' ');
+    const std::string name = scene::plain_text(scene.name);
     const auto c = o.out / "curve.csv";
     scene::write_figure(o.out / "force_strain.png",
                         {{name + " (FEM): differential stress against axial strain", "axial strain γ_a [%]",

@@ -1,5 +1,6 @@
 #include "crushband/scene/gnuplot.hpp"
 
+#include <algorithm>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
@@ -30,6 +31,11 @@ void run_gnuplot(const std::filesystem::path& script) {
     throw std::runtime_error(script.string() + ": gnuplot failed (is gnuplot-nox installed?)");
 }
 }  // namespace
+
+std::string plain_text(std::string name) {
+  std::replace(name.begin(), name.end(), '_', ' ');
+  return name;
+}
 
 void write_figure(const std::filesystem::path& png, const std::vector<Panel>& panels, int width,
                   int height_per_panel) {

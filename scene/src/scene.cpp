@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <random>
 #include <sstream>
 
 namespace crushband::scene {
@@ -108,6 +109,26 @@ Scene load_scene(const std::filesystem::path& file) {
   if (!s.sph && !s.fem) throw InputError(file.string() + ": a scene needs a [sph] or a [fem] section (or both)");
   root.finish();
   return s;
+}
+
+bool in_notch(const Notch& n, double inward, double y, double mid) {
+  return inward < n.depth * (1.0 - std::abs(y - mid) / (0.5 * n.height));
+}
+
+std::vector<double> preconsolidation_field(const Scene& scene, std::size_t n) {
+  const double mean = scene.model.parameters.pc0;
+  std::vector<double> pc0(n, mean);
+  if (!scene.heterogeneity) return pc0;
+  std::mt19937_64 random(scene.heterogeneity->seed);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  for (double& v : pc0) v = mean * (1.0 + scene.heterogeneity->relative_sd * normal(random));
+  return pc0;
+}
+
+double gradient_length_squared(const DamageSettings& d, double spacing, double h) {
+  if (d.length) return *d.length * *d.length;
+  if (d.length_over_spacing) return std::pow(*d.length_over_spacing * spacing, 2);
+  return 5.0 * h * h / 36.0;
 }
 
 }  // namespace crushband::scene

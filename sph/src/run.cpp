@@ -24,8 +24,7 @@ const std::vector<std::string> curve_columns = {
     "step", "time", "axial_strain", "axial_force", "axial_stress", "differential_stress", "von_mises_q",
     "bottom_force", "kinetic_energy", "external_work", "ekin_over_wext"};
 
-std::vector<double> curve_row(const Solver& s) {
-  const Measures m = s.measures();
+std::vector<double> curve_row(const Solver& s, const Measures& m) {
   return {double(s.step_count()), s.time(), m.axial_strain, m.axial_force, m.axial_stress, m.differential_stress,
           m.von_mises, m.bottom_force, m.kinetic_energy, m.external_work, m.quasi_static};
 }
@@ -81,8 +80,8 @@ void write_final_particles(const std::filesystem::path& file, const Solver& s) {
              p.state[i].kappa});
 }
 
-void write_figures(const std::filesystem::path& dir, std::string name) {
-  std::replace(name.begin(), name.end(), '_', ' ');  // '_' is a subscript in gnuplot's enhanced text
+void write_figures(const std::filesystem::path& dir, const std::string& run) {
+  const std::string name = scene::plain_text(run);
   const std::filesystem::path curve = dir / "curve.csv";
   scene::write_figure(dir / "force_strain.png",
                       {{name + ": differential stress against axial strain", "axial strain γ_a [%]", "stress [MPa]",
@@ -137,14 +136,13 @@ RunSummary run(const scene::Scene& scene, const RunOptions& o) {
   const long curve_every = std::max(1L, long(double(total) * sph.output_interval / scene.loading.final_strain / 20.0));
   const long snapshot_every = std::max(1L, long(double(total) * sph.output_interval / scene.loading.final_strain));
   if (!o.resume) {
-    curve.row(curve_row(solver));
+    curve.row(curve_row(solver, solver.measures()));
     fields.write(snapshots, solver);
   }
 
   auto record = [&](bool snapshot) {
-    const std::vector<double> row = curve_row(solver);
-    curve.row(row);
     const Measures m = solver.measures();
+    curve.row(curve_row(solver, m));
     if (m.differential_stress > summary.peak_differential_stress) {
       summary.peak_differential_stress = m.differential_stress;
       summary.strain_at_peak = m.axial_strain;

@@ -1,7 +1,6 @@
 #include "crushband/sph/solver.hpp"
 
 #include <cmath>
-#include <random>
 #include <sstream>
 
 #include "crushband/scene/hdf5.hpp"
@@ -91,21 +90,12 @@ Solver::Solver(const scene::Scene& s, Specimen specimen)
   p_.equivalent_strain.assign(std::size_t(domain), 0.0);
   p_.nonlocal_strain.assign(std::size_t(domain), 0.0);
   p_.state.reserve(std::size_t(domain));
-  // Heterogeneous p_c0: normal, SD relative to the mean, drawn in particle order from the seed.
-  std::mt19937_64 random(s.heterogeneity ? s.heterogeneity->seed : 0);
-  std::normal_distribution<double> normal(0.0, 1.0);
-  for (int i = 0; i < domain; ++i) {
-    const double pc0 = s.heterogeneity ? parameters_.pc0 * (1.0 + s.heterogeneity->relative_sd * normal(random))
-                                       : parameters_.pc0;
+  for (const double pc0 : scene::preconsolidation_field(s, std::size_t(domain)))
     p_.state.push_back(material::initial_state(parameters_, sigma_c, pc0));
-  }
   wave_speed_ = std::sqrt(parameters_.E / rho);
   dt_ = sph.courant * kernel_.h() / wave_speed_;
   platen_velocity_ = -s.loading.platen_speed * sph.speed_scale;
-  const scene::DamageSettings& d = s.model.damage;
-  gradient_length2_ = d.length                ? *d.length * *d.length
-                      : d.length_over_spacing ? std::pow(*d.length_over_spacing * specimen_.spacing, 2)
-                                              : kernel_.second_moment();
+  gradient_length2_ = scene::gradient_length_squared(s.model.damage, specimen_.spacing, kernel_.h());
   skin_ = 0.25 * kernel_.h();
   neighbours_.build(p_.x, kernel_.support() + skin_);
   strain_new_.assign(std::size_t(domain), Tensor2::Zero());
@@ -169,10 +159,9 @@ void Solver::velocity_gradient_and_continuity() {
     Eigen::Matrix2d L = Eigen::Matrix2d::Zero(), moment = Eigen::Matrix2d::Zero();
     double drho = 0.0;
     neighbours_.for_each_pair(i, [&](int j, double, const auto& g) {
-      const Eigen::Vector2d xij = p_.x.col(i) - p_.x.col(j);
       const Eigen::Vector2d vij = p_.v.col(i) - p_.v.col(j);
       L.noalias() -= (volume_[j] * vij) * g.transpose();
-      moment.noalias() -= (volume_[j] * xij) * g.transpose();
+      if (correct) moment.noalias() -= (volume_[j] * (p_.x.col(i) - p_.x.col(j))) * g.transpose();
       drho += p_.mass[j] * vij.dot(g);
     });
     p_.velocity_gradient[i] = correct ? Eigen::Matrix2d(L * moment.inverse()) : L;

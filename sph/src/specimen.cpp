@@ -4,13 +4,6 @@
 
 namespace crushband::sph {
 
-namespace {
-// Inside the V whose base spans h at the lateral surface (mid-height) and whose tip lies d inside.
-bool in_notch(const scene::Notch& n, double inward, double y, double mid) {
-  return inward < n.depth * (1.0 - std::abs(y - mid) / (0.5 * n.height));
-}
-}  // namespace
-
 Specimen generate_specimen(const scene::Geometry& g, double spacing, long layers) {
   Specimen s;
   s.spacing = spacing;
@@ -25,7 +18,7 @@ Specimen generate_specimen(const scene::Geometry& g, double spacing, long layers
     for (long i = 0; i < nx; ++i) {
       const double x = column_x(i), y = (double(j) + 0.5) * spacing;
       const double inward = 0.5 * s.width - std::abs(x);
-      if (g.notch && in_notch(*g.notch, inward, y, mid)) continue;
+      if (g.notch && scene::in_notch(*g.notch, inward, y, mid)) continue;
       points.emplace_back(x, y);
       s.kind.push_back(ParticleKind::domain);
     }

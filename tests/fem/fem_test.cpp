@@ -42,6 +42,15 @@ void elastic(scene::Scene& s) {
   s.model.damage.model = scene::NonlocalModel::none;
 }
 
+// The notched Bentheim specimen at 1 mm with Cam-Clay alone (no damage).
+scene::Scene notched_cam_clay() {
+  scene::Scene s = fem_scene("bentheim", 18.4e-3, 38.1e-3, 1e-3, -250e6);
+  s.geometry.notch = scene::Notch{2e-3, 2e-3};
+  s.model.options.damage = false;
+  s.model.damage.model = scene::NonlocalModel::none;
+  return s;
+}
+
 // Load in equal steps to u_y(top) = target; every step must converge.
 void load(GradientDamageSolver& solver, double target, int steps) {
   for (int k = 1; k <= steps; ++k) {
@@ -81,11 +90,7 @@ TEST(Fem, PatchTestOnADistortedMesh) {
 // A hardening plastic step of the notched Bentheim specimen (Cam-Clay, no damage): the residual
 // falls quadratically, r_k+1 ≈ C r_k², until round-off.
 TEST(Fem, NewtonConvergesQuadraticallyInAPlasticStep) {
-  scene::Scene s = fem_scene("bentheim", 18.4e-3, 38.1e-3, 1e-3, -250e6);
-  s.geometry.notch = scene::Notch{2e-3, 2e-3};
-  s.model.options.damage = false;
-  s.model.damage.model = scene::NonlocalModel::none;
-  GradientDamageSolver solver(s);
+  GradientDamageSolver solver(notched_cam_clay());
   const double H = 38.1e-3;
   load(solver, -0.008 * H, 8);
   const fem::NewtonReport r = solver.solve(-0.0085 * H, 1.0);
@@ -108,11 +113,7 @@ TEST(Fem, NewtonConvergesQuadraticallyInAPlasticStep) {
 // The reaction equals (1/H)∫(σ_yy − σ_c)dΩ + σ_c W to Newton tolerance in a plastic, non-uniform
 // state; the face integral of σ_yy (cell averages) agrees to the discretisation error.
 TEST(Fem, ReactionEqualsTheIntegralOfAxialStress) {
-  scene::Scene s = fem_scene("bentheim", 18.4e-3, 38.1e-3, 1e-3, -250e6);
-  s.geometry.notch = scene::Notch{2e-3, 2e-3};
-  s.model.options.damage = false;
-  s.model.damage.model = scene::NonlocalModel::none;
-  GradientDamageSolver solver(s);
+  GradientDamageSolver solver(notched_cam_clay());
   load(solver, -0.009 * 38.1e-3, 9);
   const fem::Measures m = solver.measures();
   std::printf("reaction %.9e, volume form %.9e, face integral %.9e N/m\n", m.axial_force, m.volume_force, m.face_force);

@@ -28,6 +28,9 @@ void write_figure(const std::filesystem::path& png, const std::vector<Panel>& pa
 
 namespace crushband::scene {
 
+// A run or file name as a title: '_' would be a subscript in gnuplot's enhanced text.
+std::string plain_text(std::string name);
+
 // Maps of particle values, side by side: each panel colours the points (x, y) of the CSV by
 // one column, with equal axis scales.
 struct MapPanel {

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "crushband/scene/material_input.hpp"
 
@@ -75,5 +76,17 @@ struct Scene {
 };
 
 Scene load_scene(const std::filesystem::path& file);
+
+// Inside the V-notch whose opening spans the notch height at the lateral surface, centred at
+// `mid`, with its tip `depth` inside; `inward` is the distance from the nearest lateral surface.
+bool in_notch(const Notch& n, double inward, double y, double mid);
+
+// p_c0 of n material points in their order: the preset's value, or drawn from the scene's
+// normal field (SD relative to the mean) with its recorded seed.
+std::vector<double> preconsolidation_field(const Scene& scene, std::size_t n);
+
+// l² of the gradient model: from damage.l or damage.l_over_delta × spacing, by default
+// A2 = 5h²/36 of the 2D Wendland kernel (MODEL.md §3), so SPH and FEM share one length.
+double gradient_length_squared(const DamageSettings& d, double spacing, double h);
 
 }  // namespace crushband::scene
