@@ -13,6 +13,7 @@
 #include "crushband/verification/band_width.hpp"
 #include "crushband/verification/compare.hpp"
 #include "crushband/verification/material_point_driver.hpp"
+#include "crushband/verification/suites.hpp"
 
 namespace fs = std::filesystem;
 using namespace crushband;
@@ -44,12 +45,16 @@ int main(int argc, char** argv) {
   run->add_option("--resume", run_resume, "continue the interrupted run in this directory");
   run->add_option("--steps", run_steps, "stop after this many steps (a short check of a scene)")->check(CLI::PositiveNumber);
   run->add_flag("--no-figures", run_no_figures, "skip the gnuplot figures");
+  std::vector<std::string> overrides;
+  const std::string set_help = "override a scene value, KEY=VALUE with a dotted key and a TOML value (repeatable)";
+  run->add_option("--set", overrides, set_help)->excludes("--resume");
 
   fs::path bench_file;
   long bench_steps = 500;
   auto* bench = app.add_subcommand("bench", "SPH particle-steps per second on 1 and 2 threads");
   bench->add_option("SCENE", bench_file, "scene file (TOML)")->required();
   bench->add_option("--steps", bench_steps, "timed steps per thread count")->check(CLI::PositiveNumber);
+  bench->add_option("--set", overrides, set_help);
 
   fs::path fem_file, fem_out;
   bool fem_no_figures = false;
@@ -59,6 +64,7 @@ int main(int argc, char** argv) {
   fem->add_option("--out", fem_out, "output directory (default out/<scene name>_fem)");
   fem->add_option("--threads", fem_threads, "assembly threads (default: all)");
   fem->add_flag("--no-figures", fem_no_figures, "skip the gnuplot figures");
+  fem->add_option("--set", overrides, set_help);
   bool fem_verbose = false;
   fem->add_flag("--verbose", fem_verbose, "print the Newton residuals (u, nonlocal) of every load step");
 
@@ -74,12 +80,29 @@ int main(int argc, char** argv) {
   compare->add_option("B", compare_b, "second curve.csv")->required();
   compare->add_option("--plot", compare_plot, "PNG with both curves (gnuplot)");
 
+  std::string verify_suite;
+  verification::SuiteOptions verify_options;
+  double verify_final_strain = 0.0, verify_speed_scale = 0.0;
+  bool verify_no_figures = false;
+  auto* verify = app.add_subcommand("verify", "Run a verification suite: CSV tables, PNG figures and a summary");
+  verify->add_option("SUITE", verify_suite, "kernel, laplacian, stability, bandwidth, compare, resolution, length_scale, "
+                                           "readings or tradeoff")->required();
+  verify->add_option("--out", verify_options.out, "directory of the suites' tables and figures (default out/verify)");
+  verify->add_option("--cases", verify_options.cases, "directory of the shipped scenes (default cases)");
+  verify->add_option("--runs", verify_options.runs, "solver runs of the studies, reused when unchanged (default out/runs)");
+  verify->add_option("--final-strain", verify_final_strain, "shorter platen travel gamma_a for the studies' runs")
+      ->check(CLI::PositiveNumber);
+  verify->add_option("--speed-scale", verify_speed_scale, "coarser SPH time scaling for the studies' runs")
+      ->check(CLI::PositiveNumber);
+  verify->add_option("--set", verify_options.overrides, set_help + ", for every scene of the study");
+  verify->add_flag("--no-figures", verify_no_figures, "skip the figures of the solver runs");
+
   CLI11_PARSE(app, argc, argv);
   try {
     if (*run) {
       if (run_file.empty() == run_resume.empty()) throw scene::InputError("run: give either SCENE or --resume DIR");
       const bool resume = !run_resume.empty();
-      const auto s = scene::load_scene(resume ? run_resume / "scene.toml" : run_file);
+      const auto s = resume ? scene::load_scene(run_resume / "scene.toml") : scene::load_scene(run_file, overrides);
       const fs::path out = resume                    ? run_resume
                            : !run_out.empty()        ? run_out
                            : !s.output.directory.empty() ? s.output.directory
@@ -98,7 +121,7 @@ int main(int argc, char** argv) {
         return 130;
       }
     } else if (*fem) {
-      const auto s = scene::load_scene(fem_file);
+      const auto s = scene::load_scene(fem_file, overrides);
       const fs::path out = !fem_out.empty()               ? fem_out
                            : !s.output.directory.empty() ? s.output.directory / "fem"
                                                          : fs::path("out") / (s.name + "_fem");
@@ -115,6 +138,17 @@ int main(int argc, char** argv) {
         std::cerr << "crushband: FEM stopped: " << r.diagnostic << " (the curve is kept)\n";
         return 5;
       }
+    } else if (*verify) {
+      if (verify_final_strain > 0.0) verify_options.final_strain = verify_final_strain;
+      if (verify_speed_scale > 0.0) verify_options.speed_scale = verify_speed_scale;
+      verify_options.figures = !verify_no_figures;
+      verify_options.version = CRUSHBAND_VERSION;
+      const auto report = verification::run_suite(verify_suite, verify_options);
+      std::cout << "verify " << verify_suite << ":\n";
+      for (const auto& line : report.lines) std::cout << "  " << line << "\n";
+      std::cout << "wrote";
+      for (const auto& f : report.files) std::cout << " " << f.string();
+      std::cout << "\n";
     } else if (*compare) {
       const auto c = verification::compare_curves(verification::read_curve(compare_a), verification::read_curve(compare_b));
       std::cout << "peak q_d: A " << c.peak_a * 1e-6 << " MPa at gamma_a = " << 100.0 * c.strain_at_peak_a << " %, B "
@@ -137,13 +171,15 @@ int main(int argc, char** argv) {
           continue;
         }
         std::cout << "x = " << b.x * 1e3 << " mm: FWHM " << b.fit.fwhm * 1e3 << " mm, centre y = " << b.fit.centre * 1e3
-                  << " mm, peak eps_acc^p " << b.fit.amplitude << ", rms misfit " << b.fit.rms_misfit << "\n";
+                  << " mm, peak eps_acc^p " << b.fit.amplitude << ", rms misfit " << b.fit.rms_misfit
+                  << "; with a baseline: FWHM " << b.with_baseline.fwhm * 1e3 << " mm, baseline "
+                  << b.with_baseline.baseline << ", rms misfit " << b.with_baseline.rms_misfit << "\n";
         sum += b.fit.fwhm;
         ++found;
       }
       if (found) std::cout << "mean FWHM over " << found << " sections: " << sum / found * 1e3 << " mm\n";
     } else if (*bench) {
-      const auto s = scene::load_scene(bench_file);
+      const auto s = scene::load_scene(bench_file, overrides);
       const double one = sph::particle_steps_per_second(s, bench_steps, 1);
       const double two = sph::particle_steps_per_second(s, bench_steps, 2);
       std::cout << s.name << ": particle-steps/s: 1 thread " << one << ", 2 threads " << two << " (" << two / 2.0
@@ -161,6 +197,9 @@ int main(int argc, char** argv) {
       verification::write_end_state_bifurcation(c, bif_out);
       std::cout << "wrote " << bif_out.string() << "\n";
     }
+  } catch (const verification::StudyInterrupted& e) {
+    std::cerr << "crushband: " << e.what() << "; the finished runs are kept, run the same command to continue\n";
+    return 130;
   } catch (const scene::InputError& e) {
     std::cerr << "crushband: input error: " << e.what() << "\n";
     return 2;

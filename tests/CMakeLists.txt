@@ -19,8 +19,15 @@ target_compile_definitions(scene_tests PRIVATE CRUSHBAND_SOURCE_DIR="${PROJECT_S
 target_link_libraries(scene_tests PRIVATE scene)
 
 crushband_test(verification_tests verification/material_point_driver_test.cpp verification/band_width_test.cpp
-  verification/compare_test.cpp)
+  verification/compare_test.cpp verification/kernel_moments_test.cpp verification/laplacian_test.cpp
+  verification/stability_test.cpp verification/studies_test.cpp)
+target_compile_definitions(verification_tests PRIVATE CRUSHBAND_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(verification_tests PRIVATE verification)
+
+# The two fast suites end to end, as a user runs them (each prints its figures).
+add_test(NAME e2e.verify_kernel_laplacian
+         COMMAND bash -c "set -e; $<TARGET_FILE:crushband> verify kernel --out verify_e2e; $<TARGET_FILE:crushband> verify laplacian --out verify_e2e; test -s verify_e2e/kernel/lattice_moments.png; test -s verify_e2e/laplacian/laplacian.png")
+set_tests_properties(e2e.verify_kernel_laplacian PROPERTIES LABELS e2e TIMEOUT 120)
 
 add_test(NAME e2e.point_cases
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/point_cases.sh $<TARGET_FILE:crushband>

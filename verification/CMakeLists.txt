@@ -1,7 +1,13 @@
 add_library(verification
   src/material_point_driver.cpp
   src/band_width.cpp
-  src/compare.cpp)
+  src/compare.cpp
+  src/kernel_moments.cpp
+  src/laplacian.cpp
+  src/stability.cpp
+  src/studies.cpp
+  src/suites.cpp
+  src/study_suites.cpp)
 add_library(crushband::verification ALIAS verification)
 target_include_directories(verification PUBLIC include)
-target_link_libraries(verification PUBLIC sph fem_reference scene shared_material)
+target_link_libraries(verification PUBLIC sph fem_reference scene shared_material PRIVATE Boost::headers)

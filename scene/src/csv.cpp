@@ -50,6 +50,23 @@ void CsvWriter::row(std::span<const double> values) {
   std::fflush(out_);
 }
 
+void CsvWriter::row(const std::vector<std::string>& cells) {
+  if (cells.size() != columns_)
+    throw std::logic_error(file_.string() + ": row of " + std::to_string(cells.size()) + " cells for " +
+                           std::to_string(columns_) + " columns");
+  for (std::size_t i = 0; i < cells.size(); ++i) {
+    const bool quote = cells[i].find_first_of(",\"") != std::string::npos;
+    std::string cell = cells[i];
+    if (quote) {
+      for (std::size_t k = 0; (k = cell.find('"', k)) != std::string::npos; k += 2) cell.insert(k, "\"");
+      cell = "\"" + cell + "\"";
+    }
+    std::fprintf(out_, i ? ",%s" : "%s", cell.c_str());
+  }
+  std::fputc('\n', out_);
+  std::fflush(out_);
+}
+
 std::map<std::string, std::vector<double>> read_csv(const std::filesystem::path& file) {
   std::ifstream in(file);
   std::string line, cell;

@@ -52,11 +52,22 @@ void write_figure(const std::filesystem::path& png, const std::vector<Panel>& pa
        << quoted(p.ylabel) << "\n";
     if (!p.y2label.empty()) gp << "set y2label " << quoted(p.y2label) << "\nset y2tics\nset ytics nomirror\n";
     else gp << "unset y2label\nunset y2tics\nset ytics mirror\n";
+    gp << (p.log_x ? "set logscale x\n" : "unset logscale x\n") << (p.log_y ? "set logscale y\n" : "unset logscale y\n");
     gp << "plot ";
     for (std::size_t i = 0; i < p.series.size(); ++i) {
       const PlotSeries& s = p.series[i];
+      std::ostringstream y;
+      y << "$" << column_index(s.csv, s.y) << "*" << s.y_scale;
+      std::string value = p.log_y ? "abs(" + y.str() + ")" : y.str();
+      if (!s.only_where.empty()) {
+        std::ostringstream test;
+        test.precision(17);
+        test << "(abs($" << column_index(s.csv, s.only_where) << " - (" << s.only_value << ")) <= 1e-9*abs("
+             << s.only_value << ") ? " << value << " : 1/0)";
+        value = test.str();
+      }
       gp << (i ? ", " : "") << quoted(s.csv.string()) << " every ::1 using ($" << column_index(s.csv, s.x) << "*"
-         << s.x_scale << "):($" << column_index(s.csv, s.y) << "*" << s.y_scale << ") with lines lw 2"
+         << s.x_scale << "):(" << value << ") with " << (s.points ? "linespoints pt 7 ps 0.8" : "lines") << " lw 2"
          << (s.right_axis ? " axes x1y2" : "") << " title " << quoted(s.title);
     }
     gp << "\n";

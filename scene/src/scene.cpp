@@ -85,15 +85,48 @@ OutputSettings read_output(TableReader t) {
 
 }  // namespace
 
-Scene load_scene(const std::filesystem::path& file) {
-  const toml::table doc = parse_file(file);
+namespace {
+
+// Sets one dotted key of `doc` to a TOML value, creating the tables on its way.
+void apply_override(toml::table& doc, const std::filesystem::path& file, const std::string& assignment) {
+  const auto eq = assignment.find('=');
+  const std::string key = eq == std::string::npos ? "" : assignment.substr(0, eq);
+  if (key.empty() || key.front() == '.' || key.back() == '.')
+    throw InputError(file.string() + ": override '" + assignment + "': expected key=value with a dotted key, e.g. sph.delta=0.4e-3");
+  toml::table value;
+  try {
+    value = toml::parse("v = " + assignment.substr(eq + 1));
+  } catch (const toml::parse_error& e) {
+    throw InputError(file.string() + ": override '" + assignment + "': the value is not TOML (" +
+                     std::string(e.description()) + "; strings need quotes)");
+  }
+  toml::table* t = &doc;
+  std::size_t begin = 0;
+  for (std::size_t dot; (dot = key.find('.', begin)) != std::string::npos; begin = dot + 1) {
+    const std::string part = key.substr(begin, dot - begin);
+    if (!t->contains(part)) t->insert(part, toml::table{});
+    t = (*t)[part].as_table();
+    if (!t) throw InputError(file.string() + ": override '" + assignment + "': " + part + " is not a table");
+  }
+  t->insert_or_assign(key.substr(begin), std::move(*value.get("v")));
+}
+
+}  // namespace
+
+Scene load_scene(const std::filesystem::path& file, std::span<const std::string> overrides) {
+  toml::table doc = parse_file(file);
+  for (const std::string& o : overrides) apply_override(doc, file, o);
   TableReader root(&doc, file, "");
   Scene s;
   s.file = file;
   {
-    std::ifstream in(file);
     std::ostringstream text;
-    text << in.rdbuf();
+    if (overrides.empty()) text << std::ifstream(file).rdbuf();
+    else {
+      text << "# " << file.string() << " with";
+      for (const std::string& o : overrides) text << " " << o;
+      text << "\n" << doc << "\n";
+    }
     s.text = text.str();
   }
   s.name = root.has("name") ? root.string("name") : file.stem().string();

@@ -22,11 +22,12 @@ namespace {
 
 const std::vector<std::string> curve_columns = {
     "step", "time", "axial_strain", "axial_force", "axial_stress", "differential_stress", "von_mises_q",
-    "bottom_force", "kinetic_energy", "external_work", "ekin_over_wext"};
+    "bottom_force", "kinetic_energy", "external_work", "ekin_over_wext", "max_damage", "crushed_fraction"};
 
 std::vector<double> curve_row(const Solver& s, const Measures& m) {
   return {double(s.step_count()), s.time(), m.axial_strain, m.axial_force, m.axial_stress, m.differential_stress,
-          m.von_mises, m.bottom_force, m.kinetic_energy, m.external_work, m.quasi_static};
+          m.von_mises, m.bottom_force, m.kinetic_energy, m.external_work, m.quasi_static, m.max_damage,
+          m.crushed_fraction};
 }
 
 // The fields of a snapshot, in reusable buffers (one per field, particle-major).
@@ -119,10 +120,10 @@ RunSummary run(const scene::Scene& scene, const RunOptions& o) {
   summary.particles = long(p.x.cols());
   summary.domain_particles = p.domain;
 
-  if (const double w = solver.gradient_self_weight(); w < 0.0)
-    std::cerr << "crushband: warning: " << scene.file.string()
-              << ": gradient damage with this l gives a negative self weight 1 − l²S = " << w
-              << " in Eq. 33: ε̄ will oscillate at the particle scale (l² ≤ A2 = 5h²/36 keeps it positive)\n";
+  if (const double f = solver.gradient_checkerboard_factor(); f < 0.0)
+    std::cerr << "crushband: warning: " << scene.file.string() << ": with this l the gradient form (Eq. 33) "
+              << (f < -1.0 ? "amplifies" : "flips the sign of") << " particle-scale noise in ε_eq (factor " << f
+              << " on the checkerboard mode; keep l below about 0.6Δ at k_h = 1.5, or use the integral model)\n";
 
   scene::CsvWriter curve = o.resume ? scene::CsvWriter(o.out / "curve.csv", curve_columns, double(solver.step_count()))
                                     : scene::CsvWriter(o.out / "curve.csv", curve_columns);

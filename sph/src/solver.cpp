@@ -306,12 +306,16 @@ Measures Solver::measures() const {
   const int domain = int(p_.domain);
   const double width = specimen_.width, sigma_c = scene_.loading.confining;
   double top = 0.0, bottom = 0.0, kinetic = 0.0, q = 0.0;
+  long crushed = 0;
   for (int i = 0; i < domain; ++i) {
     top += top_force_[i];
     bottom += bottom_force_[i];
     kinetic += 0.5 * p_.mass[i] * p_.v.col(i).squaredNorm();
     q += material::von_mises(p_.stress[i]);
+    m.max_damage = std::max(m.max_damage, p_.state[i].damage);
+    crushed += p_.state[i].damage >= 0.5;
   }
+  m.crushed_fraction = domain ? double(crushed) / domain : 0.0;
   m.axial_strain = axial_strain_;
   m.axial_force = top + sigma_c * width;
   m.bottom_force = -bottom + sigma_c * width;
@@ -326,17 +330,19 @@ Measures Solver::measures() const {
   return m;
 }
 
-double Solver::gradient_self_weight() const {
+double Solver::gradient_checkerboard_factor() const {
   if (scene_.model.damage.model != scene::NonlocalModel::gradient) return 1.0;
+  const double delta = scene_.sph->spacing;
   double smallest = 1.0;
   for (int i = 0; i < int(p_.domain); ++i) {
-    double s = 0.0;
+    double lambda = 0.0;  // Morris operator on (−1)^(i₁+i₂) at i: 2Σ_j V_j (1 − (−1)^…) x_ij·∇W_ij/|x_ij|²
     neighbours_.for_each_pair(i, [&](int j, double, const auto& g) {
       if (j >= p_.domain) return;
       const Eigen::Vector2d xij = p_.x.col(i) - p_.x.col(j);
-      s += 2.0 * volume_[j] * std::abs(xij.dot(g)) / xij.squaredNorm();
+      const long offset = std::lround(xij.x() / delta) + std::lround(xij.y() / delta);
+      if (offset % 2 != 0) lambda += 4.0 * volume_[j] * xij.dot(g) / xij.squaredNorm();
     });
-    smallest = std::min(smallest, 1.0 - gradient_length2_ * s);
+    smallest = std::min(smallest, 1.0 + gradient_length2_ * lambda);
   }
   return smallest;
 }

@@ -6,7 +6,7 @@
 set -euo pipefail
 exe=$1 cases=$2 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
-header="step,time,axial_strain,axial_force,axial_stress,differential_stress,von_mises_q,bottom_force,kinetic_energy,external_work,ekin_over_wext"
+header="step,time,axial_strain,axial_force,axial_stress,differential_stress,von_mises_q,bottom_force,kinetic_energy,external_work,ekin_over_wext,max_damage,crushed_fraction"
 for f in "$cases"/*.toml; do
   name=$(basename "$f" .toml)
   figures=--no-figures
@@ -62,11 +62,11 @@ check_bad "$out/bad_kh.toml" "bad_kh.toml: key 'sph.kh' = 5"
 awk '/^\[sph\]/ {skip = 1} /^\[fem\]/ {skip = 0} !skip' "$cases/bentheim_notched.toml" > "$out/no_sph.toml"
 check_bad "$out/no_sph.toml" "no_sph.toml: the SPH solver needs a [sph] section"
 
-# Gradient damage with l = 3Δ: the explicit Eq. 33 gets a negative self weight, and the run says so.
+# Gradient damage with l = 3Δ: the explicit Eq. 33 amplifies particle-scale noise, and the run says so.
 sed -e 's/^model = "integral"/model = "gradient"\nl_over_delta = 3.0/' "$cases/bentheim_notched.toml" > "$out/gradient_l3.toml"
 "$exe" run "$out/gradient_l3.toml" --out "$out/gradient_l3" --steps 2 --no-figures 2> "$out/gradient_l3.err" > /dev/null
-grep -q "negative self weight" "$out/gradient_l3.err" || { echo "no l/delta warning"; cat "$out/gradient_l3.err"; exit 1; }
+grep -q "amplifies particle-scale noise" "$out/gradient_l3.err" || { echo "no l/delta warning"; cat "$out/gradient_l3.err"; exit 1; }
 sed -e 's/^model = "integral"/model = "gradient"/' "$cases/bentheim_notched.toml" > "$out/gradient_a2.toml"
 "$exe" run "$out/gradient_a2.toml" --out "$out/gradient_a2" --steps 2 --no-figures 2> "$out/gradient_a2.err" > /dev/null
-if grep -q "negative self weight" "$out/gradient_a2.err"; then echo "warning at the default l^2 = A2"; exit 1; fi
+if grep -q "particle-scale noise" "$out/gradient_a2.err"; then echo "warning at the default l^2 = A2"; exit 1; fi
 echo "ok: l/delta warning for l = 3 delta, none at l^2 = A2"

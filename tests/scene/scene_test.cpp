@@ -76,3 +76,35 @@ TEST(Scene, OutputTable) {
   EXPECT_EQ(s.output.directory, "runs/a");
   EXPECT_FALSE(s.output.figures);
 }
+
+// Overrides (the studies' variants and `--set`) are validated like the file, and the stored text
+// reproduces the overridden scene when read again.
+TEST(Scene, OverridesApplyBeforeValidationAndAreRecorded) {
+  const fs::path file = fs::path(CRUSHBAND_SOURCE_DIR) / "cases" / "bentheim_notched.toml";
+  const std::vector<std::string> set = {"sph.delta=0.4e-3", "sph.kh=1.875", "damage.model=\"gradient\"",
+                                        "damage.l_over_delta=2.0"};
+  const Scene s = load_scene(file, set);
+  EXPECT_DOUBLE_EQ(s.sph->spacing, 0.4e-3);
+  EXPECT_DOUBLE_EQ(s.sph->kh, 1.875);
+  EXPECT_EQ(s.model.damage.model, NonlocalModel::gradient);
+  EXPECT_NE(s.text.find("sph.delta=0.4e-3"), std::string::npos);
+  const Scene again = load_scene(write(s.text));
+  EXPECT_DOUBLE_EQ(again.sph->spacing, 0.4e-3);
+  EXPECT_DOUBLE_EQ(*again.model.damage.length_over_spacing, 2.0);
+  EXPECT_DOUBLE_EQ(again.geometry.notch->depth, 2.0e-3);
+
+  auto error = [&](const std::string& o) {
+    try {
+      load_scene(file, std::vector<std::string>{o});
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    ADD_FAILURE() << "accepted " << o;
+    return std::string();
+  };
+  EXPECT_NE(error("sph.delta=-1").find("sph.delta"), std::string::npos);
+  EXPECT_NE(error("sph.deltaa=1e-3").find("sph.deltaa"), std::string::npos);
+  EXPECT_NE(error("sph.delta").find("expected key=value"), std::string::npos);
+  EXPECT_NE(error("damage.model=gradient").find("not TOML"), std::string::npos);
+  EXPECT_NE(error("name.x=1").find("not a table"), std::string::npos);
+}

@@ -11,21 +11,27 @@
 
 namespace crushband::verification {
 
-GaussianFit fit_gaussian(std::span<const double> s, std::span<const double> f) {
-  if (s.size() != f.size() || s.size() < 4) throw std::invalid_argument("fit_gaussian: need ≥ 4 samples");
+GaussianFit fit_gaussian(std::span<const double> s, std::span<const double> f, bool baseline) {
+  if (s.size() != f.size() || s.size() < 5) throw std::invalid_argument("fit_gaussian: need ≥ 5 samples");
   const std::size_t n = s.size();
   const std::size_t peak = std::size_t(std::max_element(f.begin(), f.end()) - f.begin());
-  if (!(f[peak] > 0.0)) return {};
+  const double floor = baseline ? *std::min_element(f.begin(), f.end()) : 0.0;
+  if (!(f[peak] - floor > 0.0)) return {};
   std::size_t above = 0;
-  for (double v : f) above += v > 0.5 * f[peak];
-  Eigen::Vector3d p(f[peak], s[peak], std::max(double(above) * std::abs(s[1] - s[0]) / 2.3548, 1e-12));
-  auto residual = [&](const Eigen::Vector3d& q, Eigen::VectorXd& r, Eigen::MatrixXd* J) {
+  for (double v : f) above += v - floor > 0.5 * (f[peak] - floor);
+  const Eigen::Index m = baseline ? 4 : 3;  // a, s0, σ (, c)
+  Eigen::VectorXd p(m);
+  p.head(3) << f[peak] - floor, s[peak], std::max(double(above) * std::abs(s[1] - s[0]) / 2.3548, 1e-12);
+  if (baseline) p(3) = floor;
+  auto residual = [&](const Eigen::VectorXd& q, Eigen::VectorXd& r, Eigen::MatrixXd* J) {
     r.resize(Eigen::Index(n));
-    if (J) J->resize(Eigen::Index(n), 3);
+    if (J) J->resize(Eigen::Index(n), m);
     for (std::size_t k = 0; k < n; ++k) {
       const double z = (s[k] - q(1)) / q(2), g = std::exp(-0.5 * z * z);
-      r(Eigen::Index(k)) = q(0) * g - f[k];
-      if (J) (*J).row(Eigen::Index(k)) << g, q(0) * g * z / q(2), q(0) * g * z * z / q(2);
+      r(Eigen::Index(k)) = q(0) * g + (baseline ? q(3) : 0.0) - f[k];
+      if (!J) continue;
+      J->row(Eigen::Index(k)).head(3) << g, q(0) * g * z / q(2), q(0) * g * z * z / q(2);
+      if (baseline) (*J)(Eigen::Index(k), 3) = 1.0;
     }
   };
   Eigen::VectorXd r, trial_r;
@@ -33,10 +39,11 @@ GaussianFit fit_gaussian(std::span<const double> s, std::span<const double> f) {
   residual(p, r, &J);
   double lambda = 1e-3;
   for (int it = 0; it < 200; ++it) {
-    const Eigen::Matrix3d A = J.transpose() * J;
-    const Eigen::Vector3d g = J.transpose() * r;
-    const Eigen::Vector3d dp = -(A + lambda * Eigen::Matrix3d(A.diagonal().asDiagonal())).ldlt().solve(g);
-    Eigen::Vector3d trial = p + dp;
+    const Eigen::MatrixXd A = J.transpose() * J;
+    const Eigen::VectorXd g = J.transpose() * r;
+    const Eigen::MatrixXd damped = A + lambda * Eigen::MatrixXd(A.diagonal().asDiagonal());
+    const Eigen::VectorXd dp = -damped.ldlt().solve(g);
+    Eigen::VectorXd trial = p + dp;
     trial(2) = std::abs(trial(2));
     residual(trial, trial_r, nullptr);
     if (trial_r.squaredNorm() < r.squaredNorm()) {
@@ -48,8 +55,14 @@ GaussianFit fit_gaussian(std::span<const double> s, std::span<const double> f) {
       lambda *= 4.0;
     }
   }
-  GaussianFit fit{p(0), p(1), std::abs(p(2)), 2.0 * std::sqrt(2.0 * std::log(2.0)) * std::abs(p(2)), 0.0, true};
+  GaussianFit fit;
+  fit.amplitude = p(0);
+  fit.centre = p(1);
+  fit.sigma = std::abs(p(2));
+  fit.fwhm = 2.0 * std::sqrt(2.0 * std::log(2.0)) * fit.sigma;
+  fit.baseline = baseline ? p(3) : 0.0;
   fit.rms_misfit = std::sqrt(r.squaredNorm() / double(n)) / std::abs(fit.amplitude);
+  fit.found = true;
   return fit;
 }
 
@@ -94,7 +107,7 @@ std::vector<BandSection> band_widths_of_run(const std::filesystem::path& run_dir
     const auto f = fem ? sample_cells_on_vertical_line(data.at("x"), data.at("y"), data.at("eps_acc_p"), x0, s)
                        : sample_vertical_line(data.at("x"), data.at("y"), data.at("eps_acc_p"), sc.sph->kh * spacing,
                                               x0, s);
-    out.push_back({x0, fit_gaussian(s, f)});
+    out.push_back({x0, fit_gaussian(s, f), fit_gaussian(s, f, true)});
   }
   return out;
 }

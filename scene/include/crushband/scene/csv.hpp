@@ -23,6 +23,8 @@ class CsvWriter {
 
   void row(std::span<const double> values);
   void row(std::initializer_list<double> values) { row(std::span<const double>(values.begin(), values.size())); }
+  // A row of a table with text cells (quoted when they hold a comma or a quote).
+  void row(const std::vector<std::string>& cells);
   std::size_t columns() const { return columns_; }
 
  private:

@@ -13,11 +13,15 @@ struct PlotSeries {
   std::string title;
   double x_scale = 1.0, y_scale = 1.0;
   bool right_axis = false;
+  std::string only_where;   // when set, plot only the rows whose column only_where equals only_value
+  double only_value = 0.0;
+  bool points = false;      // linespoints instead of lines (tables of a few rows)
 };
 
 struct Panel {
   std::string title, xlabel, ylabel, y2label;
   std::vector<PlotSeries> series;
+  bool log_x = false, log_y = false;  // convergence plots; y plotted as |y| when logarithmic
 };
 
 // Panels stacked in one PNG. Throws if a column is missing or gnuplot fails.

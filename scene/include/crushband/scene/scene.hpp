@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -75,7 +76,9 @@ struct Scene {
   std::string text;  // the file as read, stored with every output
 };
 
-Scene load_scene(const std::filesystem::path& file);
+// The scene of a file, with `overrides` ("table.key=value", TOML values) applied over it before
+// validation; the stored text is then the resulting document, so every output records them.
+Scene load_scene(const std::filesystem::path& file, std::span<const std::string> overrides = {});
 
 // Inside the V-notch whose opening spans the notch height at the lateral surface, centred at
 // `mid`, with its tip `depth` inside; `inward` is the distance from the nearest lateral surface.

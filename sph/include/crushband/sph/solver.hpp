@@ -46,6 +46,8 @@ struct Measures {
   double internal_work = 0.0;        // ∫(σ − σ_c·1):ε̇ dV
   double viscous_work = 0.0;         // kinetic energy removed by the artificial viscosity (≥ 0)
   double quasi_static = 0.0;         // E_kin / W_ext (0 before any work)
+  double max_damage = 0.0;
+  double crushed_fraction = 0.0;     // of the specimen's particles, with d ≥ 0.5
 };
 
 class Solver {
@@ -69,9 +71,11 @@ class Solver {
   double smoothing_length() const { return kernel_.h(); }
   long steps_to_finish() const;
   Measures measures() const;
-  // Smallest self weight 1 − l²S_i of the explicit gradient form over the domain: negative means
-  // ε̄ oscillates at the particle scale (MODEL.md §3, gradient form). 1 for other models.
-  double gradient_self_weight() const;
+  // The explicit gradient form (Eq. 33) multiplies the particle-scale checkerboard mode of the
+  // initial lattice by 1 + l²λ_i (λ_i the Morris operator's value for it at particle i, about
+  // −2.9/Δ² at k_h = 1.5): the smallest over the domain. Below 0 the step flips particle noise,
+  // below −1 it amplifies it (the verification's stability suite). 1 for other models.
+  double gradient_checkerboard_factor() const;
 
   // Everything that determines the continuation, so a resumed run matches an uninterrupted one.
   void write_checkpoint(const std::filesystem::path& file) const;

@@ -10,13 +10,15 @@ namespace crushband::verification {
 struct GaussianFit {
   double amplitude = 0.0, centre = 0.0, sigma = 0.0;
   double fwhm = 0.0;      // 2√(2 ln 2)·σ
+  double baseline = 0.0;    // the constant c of a fit with a baseline
   double rms_misfit = 0.0;  // of the fit, relative to the amplitude
   bool found = false;       // false when the samples carry no positive peak (no band to fit)
 };
 
 // Least squares (Levenberg–Marquardt) from the sample maximum and its half-width; samples without
-// a positive maximum give found = false.
-GaussianFit fit_gaussian(std::span<const double> s, std::span<const double> f);
+// a positive maximum give found = false. With `baseline`, a·exp(−(s − s0)²/(2σ²)) + c: diffuse
+// plastic strain outside the band would otherwise widen the fitted band.
+GaussianFit fit_gaussian(std::span<const double> s, std::span<const double> f, bool baseline = false);
 
 // Shepard-normalised Wendland C2 interpolation of particle values (x, y, value) at the points
 // (x0, s_k), s_k spaced `step` over [s_min, s_max].
@@ -26,7 +28,8 @@ std::vector<double> sample_vertical_line(std::span<const double> x, std::span<co
 
 struct BandSection {
   double x = 0.0;
-  GaussianFit fit;
+  GaussianFit fit;            // MODEL.md §7
+  GaussianFit with_baseline;  // the same profile fitted with a constant baseline
 };
 
 // The band across the vertical lines x ∈ xs at the end of a run in `run_dir` (its scene.toml and

@@ -1,0 +1,110 @@
+// The studies' measures on known inputs (band pattern, first band, overrides) and their run
+// cache (a study that was stopped reuses what it finished), and the analytic suites' outputs.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+
+#include "crushband/scene/csv.hpp"
+#include "crushband/scene/input.hpp"
+#include "crushband/verification/studies.hpp"
+#include "crushband/verification/suites.hpp"
+
+using namespace crushband;
+using namespace crushband::verification;
+namespace fs = std::filesystem;
+
+namespace {
+// Particles on a 2 mm lattice of the Tuffeau specimen, crushed (d = 1) where `band` holds.
+template <class Band>
+BandPattern pattern_of(Band band) {
+  std::vector<double> x, y, d;
+  for (double px = -34e-3; px <= 34e-3; px += 2e-3)
+    for (double py = 1e-3; py < 140e-3; py += 2e-3) {
+      x.push_back(px), y.push_back(py), d.push_back(band(px, py) ? 1.0 : 0.0);
+    }
+  return band_pattern(x, y, d, 2e-3);
+}
+bool in_strip(double x, double y, double beta_deg, double centre_y, double width) {
+  const double b = beta_deg * std::numbers::pi / 180.0;
+  return std::abs(-std::sin(b) * x + std::cos(b) * (y - centre_y)) < 0.5 * width;
+}
+}  // namespace
+
+TEST(Studies, BandPatternNamesTheModeAndAngleOfKnownMaps) {
+  const BandPattern flat = pattern_of([](double x, double y) { return in_strip(x, y, 0.0, 35e-3, 6e-3); });
+  EXPECT_EQ(flat.mode, "horizontal compaction band");
+  EXPECT_EQ(flat.angle_deg, 0.0);
+  EXPECT_NEAR(flat.offset, 35e-3, 2e-3);
+  EXPECT_GT(flat.concentration, 0.99);
+  const BandPattern inclined = pattern_of([](double x, double y) { return in_strip(x, y, -35.0, 70e-3, 6e-3); });
+  EXPECT_EQ(inclined.mode, "shear-enhanced compaction band");
+  EXPECT_NEAR(inclined.angle_deg, 35.0, 3.0);
+  const BandPattern cross = pattern_of([](double x, double y) {
+    return in_strip(x, y, 60.0, 70e-3, 6e-3) || in_strip(x, y, -60.0, 70e-3, 6e-3);
+  });
+  EXPECT_EQ(cross.mode, "steep shear band");
+  EXPECT_NEAR(cross.angle_deg, 60.0, 3.0);
+  EXPECT_EQ(pattern_of([](double, double y) { return y > 20e-3; }).mode, "whole specimen crushed");
+  EXPECT_EQ(pattern_of([](double, double) { return false; }).mode, "no band");
+  EXPECT_EQ(mode_category("horizontal compaction bands"), "horizontal compaction band");
+  EXPECT_EQ(mode_category("steep shear band"), "steep shear band");
+}
+
+TEST(Studies, FirstBandStrainIsTheFirstRowReachingTheCrushedFraction) {
+  const fs::path file = fs::temp_directory_path() / "crushband_studies_test" / "curve.csv";
+  fs::create_directories(file.parent_path());
+  {
+    scene::CsvWriter w(file, {"axial_strain", "crushed_fraction"});
+    for (int k = 0; k <= 20; ++k) w.row({1e-3 * k, k < 9 ? 0.0 : 0.004 * (k - 8)});
+  }
+  EXPECT_DOUBLE_EQ(first_band_strain(file), 11e-3);  // 0.004·3 = 0.012 ≥ 0.01 first at k = 11
+  EXPECT_DOUBLE_EQ(first_band_strain(file, 0.5), -1.0);
+}
+
+// A short SPH run of the coarse notched scene: run once, reused unchanged, rerun when the study
+// settings change; the final strain option only shortens the travel.
+TEST(Studies, RunsAreReusedWhileTheirSceneIsUnchanged) {
+  SuiteOptions o;
+  o.cases = fs::path(CRUSHBAND_SOURCE_DIR) / "cases";
+  o.runs = fs::temp_directory_path() / "crushband_studies_test" / "runs";
+  o.figures = false;
+  fs::remove_all(o.runs);
+  const StudyCase c{"short", "bentheim_notched.toml", {"sph.delta=1.0e-3", "sph.output_interval=2.5e-4",
+                                                       "loading.final_strain=5.0e-4"}};
+  const CaseResult first = run_case(c, o);
+  EXPECT_FALSE(first.reused);
+  EXPECT_NEAR(first.final_strain, 5e-4, 1e-6);
+  EXPECT_GT(first.peak, 0.0);
+  const CaseResult again = run_case(c, o);
+  EXPECT_TRUE(again.reused);
+  EXPECT_EQ(again.dir, first.dir);
+  EXPECT_EQ(again.peak, first.peak);
+  EXPECT_EQ(again.steps, first.steps);
+
+  o.final_strain = 1.0;  // a cap above the scene's travel changes nothing but the directory
+  const auto set = case_overrides(c, o);
+  EXPECT_EQ(set.back(), "loading.final_strain=0.00050000000000000001");
+  o.final_strain = 2.5e-4;
+  const CaseResult shorter = run_case(c, o);
+  EXPECT_FALSE(shorter.reused);
+  EXPECT_NE(shorter.dir, first.dir);
+  EXPECT_NEAR(shorter.final_strain, 2.5e-4, 1e-6);
+}
+
+TEST(Studies, AnalyticSuitesWriteTheirTablesAndUnknownSuitesAreInputErrors) {
+  SuiteOptions o;
+  o.out = fs::temp_directory_path() / "crushband_studies_test" / "verify";
+  o.figures = false;
+  const SuiteReport r = run_suite("laplacian", o);
+  EXPECT_TRUE(fs::exists(o.out / "laplacian" / "laplacian.csv"));
+  std::ifstream table(o.out / "laplacian" / "laplacian.csv");
+  std::string line;
+  int rows = -1;  // the header
+  while (std::getline(table, line)) ++rows;
+  EXPECT_EQ(rows, 5 * 5 + 3 * 3);
+  EXPECT_FALSE(r.lines.empty());
+  EXPECT_THROW(run_suite("kernels", o), scene::InputError);
+}

@@ -1,0 +1,61 @@
+#pragma once
+// Solver runs of the studies (resolution, length scale, readings, trade-off, SPH against FEM):
+// a shipped scene with overrides, run once into <runs>/<tag> and reused while its scene text is
+// unchanged, so a study that was stopped continues where it was. And the measures the studies
+// score a run by: band widths (MODEL.md §7), the strain of the first band and the pattern.
+#include <filesystem>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "crushband/verification/band_width.hpp"
+#include "crushband/verification/suites.hpp"
+
+namespace crushband::verification {
+
+struct StudyCase {
+  std::string tag;                     // the run's directory name
+  std::filesystem::path scene;         // relative to SuiteOptions::cases
+  std::vector<std::string> overrides;  // KEY=VALUE
+  bool fem = false;                    // the deal.II reference instead of SPH
+};
+
+struct CaseResult {
+  StudyCase study;
+  std::filesystem::path dir;
+  bool reused = false;
+  double wall_seconds = 0.0, peak = 0.0, strain_at_peak = 0.0, final_strain = 0.0;
+  long steps = 0, size = 0;        // SPH steps and particles, or FEM load steps and dofs
+  double max_quasi_static = 0.0;   // SPH: largest E_kin/W_ext at an output
+  bool stopped = false;            // FEM: at the minimum load step
+  std::vector<BandSection> bands;  // at x = −6, 0, +6 mm
+  double mean_width = 0.0;         // mean FWHM of the sections with a band; 0 without any
+};
+
+// The scene with the study's overrides, then the options' (final strain, SPH speed scale, --set).
+std::vector<std::string> case_overrides(const StudyCase& c, const SuiteOptions& o);
+CaseResult run_case(const StudyCase& c, const SuiteOptions& o);
+
+// γ_a of the first curve row whose crushed fraction (d ≥ 0.5) reaches `fraction`; −1 if none.
+double first_band_strain(const std::filesystem::path& curve_csv, double fraction = 0.01);
+
+// The pattern of the crushed particles (d ≥ 0.5) at the end of a run: the direction β from the
+// horizontal (0 … 89°, either sign) of the straight strip of width 4Δ that holds most of them
+// (ties: the one they fill most tightly), scanned in 1° steps; the mode it names:
+//   "no band" (under 0.5 % crushed), "whole specimen crushed" (over 60 %),
+//   "horizontal compaction band" (β < 15°), "shear-enhanced compaction band" (15° ≤ β < 50°),
+//   "steep shear band" (β ≥ 50°).
+struct BandPattern {
+  double crushed_fraction = 0.0;
+  double angle_deg = 0.0;      // β of the best strip
+  double concentration = 0.0;  // share of the crushed particles inside it
+  double offset = 0.0;         // mean position of its particles along the normal (−sin β, cos β) [m]
+  std::string mode;
+};
+BandPattern band_pattern(std::span<const double> x, std::span<const double> y, std::span<const double> damage,
+                         double spacing);
+
+// The paper's mode names (paper_results.toml, tuffeau.modes) in band_pattern's words.
+std::string mode_category(const std::string& paper_mode);
+
+}  // namespace crushband::verification

@@ -1,0 +1,47 @@
+#pragma once
+// `crushband verify SUITE`: the verification studies as library code. Every suite writes CSV
+// tables and gnuplot PNGs into its directory and returns a short summary.
+#include <filesystem>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace crushband::verification {
+
+struct SuiteOptions {
+  std::filesystem::path out = "out/verify";  // each suite writes into out/<suite>
+  std::filesystem::path cases = "cases";     // the shipped scene files the studies start from
+  std::filesystem::path runs;                // solver runs, kept and reused (default out/runs)
+  std::optional<double> final_strain;        // a shorter platen travel for the long studies (a cap)
+  std::optional<double> speed_scale;         // a coarser SPH time scaling for the long studies
+  std::vector<std::string> overrides;        // KEY=VALUE applied to every scene of the study
+  bool figures = true;                       // also the figures of every solver run
+  std::string version;
+};
+
+struct SuiteReport {
+  std::vector<std::string> lines;  // the summary, one finding per line
+  std::vector<std::filesystem::path> files;
+};
+
+// Ctrl-C during a study: the runs finished so far are kept and reused by the next invocation.
+class StudyInterrupted : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+const std::vector<std::string>& suite_names();
+SuiteReport run_suite(const std::string& name, const SuiteOptions& options);
+
+SuiteReport kernel_suite(const SuiteOptions& options);
+SuiteReport laplacian_suite(const SuiteOptions& options);
+SuiteReport stability_suite(const SuiteOptions& options);
+SuiteReport bandwidth_suite(const SuiteOptions& options);
+SuiteReport compare_suite(const SuiteOptions& options);
+SuiteReport resolution_suite(const SuiteOptions& options);
+SuiteReport length_scale_suite(const SuiteOptions& options);
+SuiteReport readings_suite(const SuiteOptions& options);
+SuiteReport tradeoff_suite(const SuiteOptions& options);
+
+}  // namespace crushband::verification

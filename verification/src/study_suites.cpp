@@ -1,0 +1,300 @@
+// The studies that run the solvers: SPH against FEM, the paper's resolution and length-scale
+// studies of Bentheim, the open readings of the model, and the speed–accuracy trade-off. The
+// paper's figures are those of ../shared/reference/paper_results.toml, quoted where used.
+#include <cmath>
+#include <map>
+
+#include "crushband/scene/csv.hpp"
+#include "crushband/scene/gnuplot.hpp"
+#include "crushband/scene/scene.hpp"
+#include "crushband/verification/compare.hpp"
+#include "crushband/verification/studies.hpp"
+#include "crushband/verification/suite_text.hpp"
+#include "crushband/verification/suites.hpp"
+
+namespace crushband::verification {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const StudyCase bentheim_sph{"bentheim_notched", "bentheim_notched.toml", {}};
+const StudyCase bentheim_fem{"bentheim_notched_fem", "bentheim_notched.toml", {}, true};
+
+std::string travel_note(const SuiteOptions& o) {
+  std::string note;
+  if (o.final_strain) note += "platen travel shortened to gamma_a = " + number(100.0 * *o.final_strain, 3) + " %";
+  if (o.speed_scale) note += (note.empty() ? "" : "; ") + std::string("SPH speed scale ") + number(*o.speed_scale, 4);
+  for (const auto& s : o.overrides) note += (note.empty() ? "" : "; ") + s;
+  return note.empty() ? "as the scenes give them" : note;
+}
+
+std::string widths_text(const CaseResult& r) {
+  std::string t;
+  for (const BandSection& b : r.bands)
+    t += (t.empty() ? "" : "/") + (b.fit.found ? number(b.fit.fwhm * 1e3, 3) : std::string("-"));
+  return t;
+}
+
+std::string width_cell(const CaseResult& r, std::size_t k) {
+  return k < r.bands.size() && r.bands[k].fit.found ? number(r.bands[k].fit.fwhm * 1e3, 4) : "";
+}
+
+// Force curves of several runs in one PNG.
+void plot_runs(const fs::path& png, const std::string& title, const std::vector<std::pair<CaseResult, std::string>>& runs) {
+  scene::Panel p{title, "axial strain γ_a [%]", "q_d [MPa]", "", {}};
+  for (const auto& [r, label] : runs)
+    p.series.push_back({r.dir / "curve.csv", "axial_strain", "differential_stress", label, 100.0, 1e-6});
+  scene::write_figure(png, {p});
+}
+
+}  // namespace
+
+SuiteReport compare_suite(const SuiteOptions& o) {
+  const fs::path dir = o.out / "compare";
+  SuiteReport r;
+  const CaseResult sph = run_case(bentheim_sph, o), fem = run_case(bentheim_fem, o);
+  const CurveComparison c = compare_curves(read_curve(sph.dir / "curve.csv"), read_curve(fem.dir / "curve.csv"));
+  scene::CsvWriter t(dir / "compare.csv", {"solver", "run", "wall_s", "size", "peak_MPa", "strain_at_peak_pct",
+                                           "final_strain_pct", "fwhm_x-6_mm", "fwhm_x0_mm", "fwhm_x+6_mm", "mean_fwhm_mm"});
+  for (const CaseResult* x : {&sph, &fem})
+    t.row({x->study.fem ? "FEM" : "SPH", x->dir.string(), number(x->wall_seconds, 4), std::to_string(x->size),
+           number(x->peak * 1e-6, 5), number(100.0 * x->strain_at_peak, 4), number(100.0 * x->final_strain, 4),
+           width_cell(*x, 0), width_cell(*x, 1), width_cell(*x, 2), number(x->mean_width * 1e3, 4)});
+  r.lines.push_back("Bentheim notched (" + travel_note(o) + "): SPH peak " + number(sph.peak * 1e-6, 4) + " MPa at " +
+                    number(100.0 * sph.strain_at_peak, 3) + " %, FEM " + number(fem.peak * 1e-6, 4) + " MPa at " +
+                    number(100.0 * fem.strain_at_peak, 3) + " % (FEM " + (fem.stopped ? "stopped at the minimum load step at " : "ran to ") +
+                    number(100.0 * fem.final_strain, 3) + " %); (SPH - FEM)/FEM = " + number(100.0 * c.relative_peak_difference, 3) +
+                    " %; RMS distance over " + number(100.0 * c.common_from, 3) + "-" + number(100.0 * c.common_to, 3) +
+                    " %: " + number(c.rms_distance * 1e-6, 3) + " MPa");
+  r.lines.push_back("band FWHM at x = -6/0/+6 mm: SPH " + widths_text(sph) + " mm, FEM " + widths_text(fem) +
+                    " mm (paper 0.60 mm)");
+  r.files = {dir / "compare.csv"};
+  if (o.figures) {
+    plot_curves(dir / "compare.png", sph.dir / "curve.csv", "SPH", fem.dir / "curve.csv", "FEM");
+    r.files.push_back(dir / "compare.png");
+  }
+  return r;
+}
+
+namespace {
+
+// One Bentheim study: rows of (the varied value, run), widths beside the paper's.
+struct StudyRow {
+  double value;
+  StudyCase study;
+  double paper_width_mm;
+  long paper_particles = 0;
+};
+
+SuiteReport bentheim_study(const SuiteOptions& o, const std::string& name, const std::string& what,
+                           const std::string& column, const std::vector<StudyRow>& rows) {
+  const fs::path dir = o.out / name;
+  SuiteReport r;
+  scene::CsvWriter t(dir / (name + ".csv"),
+                     {column, "particles", "paper_particles", "fwhm_x-6_mm", "fwhm_x0_mm", "fwhm_x+6_mm", "mean_fwhm_mm",
+                      "paper_fwhm_mm", "peak_MPa", "strain_at_peak_pct", "final_strain_pct", "max_ekin_over_wext",
+                      "wall_s", "run", "settings"});
+  std::vector<std::pair<CaseResult, std::string>> runs;
+  for (const StudyRow& row : rows) {
+    const CaseResult c = run_case(row.study, o);
+    t.row({number(row.value, 5), std::to_string(c.size), row.paper_particles ? std::to_string(row.paper_particles) : "",
+           width_cell(c, 0), width_cell(c, 1), width_cell(c, 2), number(c.mean_width * 1e3, 4),
+           number(row.paper_width_mm, 4), number(c.peak * 1e-6, 5), number(100.0 * c.strain_at_peak, 4),
+           number(100.0 * c.final_strain, 4), number(c.max_quasi_static, 3), number(c.wall_seconds, 4),
+           c.dir.string(), travel_note(o)});
+    r.lines.push_back(what + " " + number(row.value, 4) + ": " + std::to_string(c.size) + " particles, FWHM " +
+                      widths_text(c) + " mm (mean " + number(c.mean_width * 1e3, 3) + ", paper " +
+                      number(row.paper_width_mm, 3) + "), peak " + number(c.peak * 1e-6, 4) + " MPa at " +
+                      number(100.0 * c.strain_at_peak, 3) + " %" + (c.reused ? " (run reused)" : ""));
+    runs.push_back({c, what + " " + number(row.value, 4)});
+  }
+  r.lines.push_back("settings: " + travel_note(o));
+  r.files = {dir / (name + ".csv")};
+  if (o.figures) {
+    const fs::path csv = dir / (name + ".csv");
+    scene::Panel widths{"band width (mean Gaussian FWHM of ε^p_{acc} at x = −6, 0, +6 mm)", scene::plain_text(column), "FWHM [mm]", "",
+                        {{csv, column, "mean_fwhm_mm", "crushband SPH", 1.0, 1.0, false, "", 0.0, true},
+                         {csv, column, "paper_fwhm_mm", "paper", 1.0, 1.0, false, "", 0.0, true}}};
+    scene::write_figure(dir / (name + ".png"), {widths});
+    plot_runs(dir / (name + "_curves.png"), "differential stress, " + scene::plain_text(name) + " study", runs);
+    r.files.insert(r.files.end(), {dir / (name + ".png"), dir / (name + "_curves.png")});
+  }
+  return r;
+}
+
+}  // namespace
+
+SuiteReport resolution_suite(const SuiteOptions& o) {
+  // paper_results.toml [bentheim.resolution_study]: h = 0.75 mm fixed, integral damage.
+  const std::vector<double> delta = {0.55, 0.5, 0.4, 0.3}, kh = {1.3636, 1.5, 1.875, 2.5}, width = {0.57, 0.60, 0.61, 0.65};
+  const std::vector<long> particles = {2855, 3536, 5496, 9712};
+  std::vector<StudyRow> rows;
+  for (std::size_t k = 0; k < delta.size(); ++k) {
+    StudyCase c = delta[k] == 0.5 ? bentheim_sph
+                                  : StudyCase{"resolution_delta" + number(delta[k], 3), "bentheim_notched.toml",
+                                              {"sph.delta=" + number(delta[k] * 1e-3, 6), "sph.kh=" + number(kh[k], 6)}};
+    rows.push_back({delta[k], c, width[k], particles[k]});
+  }
+  return bentheim_study(o, "resolution", "delta [mm]", "delta_mm", rows);
+}
+
+SuiteReport length_scale_suite(const SuiteOptions& o) {
+  // paper_results.toml [bentheim.length_scale_study]: gradient damage, h = 0.75 mm, Δ = 0.5 mm.
+  const std::vector<double> ratio = {0.5, 1.0, 1.5, 2.0, 3.0}, width = {1.25, 1.24, 1.59, 2.49, 10.53};
+  std::vector<StudyRow> rows;
+  for (std::size_t k = 0; k < ratio.size(); ++k)
+    rows.push_back({ratio[k],
+                    {"length_l" + number(ratio[k], 3), "bentheim_notched.toml",
+                     {"damage.model=\"gradient\"", "damage.l_over_delta=" + number(ratio[k], 4)}},
+                    width[k]});
+  return bentheim_study(o, "length_scale", "l/delta", "l_over_delta", rows);
+}
+
+SuiteReport readings_suite(const SuiteOptions& o) {
+  const fs::path dir = o.out / "readings";
+  SuiteReport r;
+  struct Reading {
+    std::string name;
+    std::vector<std::string> set;
+  };
+  const std::vector<Reading> readings = {
+      {"plastic", {}},  // the shipped scenes' reading (the code's default)
+      {"total_stress_free", {"damage.driver=\"total\"", "damage.strain_reference=\"stress_free\""}},
+      {"total_initial", {"damage.driver=\"total\"", "damage.strain_reference=\"initial\""}},
+      {"gated_stress_free", {"damage.driver=\"gated\"", "damage.strain_reference=\"stress_free\""}},
+      {"plastic_incremental", {"damage.stress_form=\"incremental\""}}};
+  // paper_results.toml [tuffeau.modes] and the first-band strains quoted there.
+  const std::vector<std::string> scenes = {"1p0", "1p5", "2p5", "3p25", "4p0", "5p0", "6p0"};
+  const std::vector<double> confining = {-1.0, -1.5, -2.5, -3.25, -4.0, -5.0, -6.0};
+  const std::vector<std::string> paper_mode = {"steep shear band", "steep shear band", "shear-enhanced compaction band",
+                                               "horizontal compaction bands", "horizontal compaction bands",
+                                               "horizontal compaction bands", "horizontal compaction bands"};
+  const std::map<std::string, double> paper_first_band = {{"2p5", 1.09e-2}, {"4p0", 0.95e-2}};
+  const double paper_angle_2p5 = 35.0, paper_neck_width_mm = 0.60;
+
+  scene::CsvWriter runs(dir / "readings_runs.csv",
+                        {"reading", "scene", "confining_MPa", "first_band_strain_pct", "paper_first_band_pct", "mode",
+                         "paper_mode", "match", "band_angle_deg", "concentration", "crushed_fraction", "peak_MPa",
+                         "mean_fwhm_mm", "map"});
+  scene::CsvWriter score(dir / "readings_score.csv",
+                         {"reading", "modes_matched_of_7", "onset_error_2p5_pct", "onset_error_4p0_pct",
+                          "angle_2p5_deg", "angle_error_2p5_deg", "bentheim_neck_band", "bentheim_fwhm_mm",
+                          "bentheim_fwhm_over_paper", "bentheim_peak_MPa", "score"});
+  std::string winner;
+  double best = -1.0, best_onset = INFINITY;
+  for (const Reading& reading : readings) {
+    int matched = 0;
+    double onset_error = 0.0, angle_2p5 = NAN;
+    std::map<std::string, double> onset;
+    for (std::size_t k = 0; k < scenes.size(); ++k) {
+      const CaseResult c =
+          run_case({"tuffeau_" + scenes[k] + "_" + reading.name, "tuffeau_" + scenes[k] + ".toml", reading.set}, o);
+      const auto particles = scene::read_csv(c.dir / "final_particles.csv");
+      const double spacing = scene::load_scene(c.dir / "scene.toml").sph->spacing;
+      const BandPattern b = band_pattern(particles.at("x"), particles.at("y"), particles.at("damage"), spacing);
+      const double first = first_band_strain(c.dir / "curve.csv");
+      const bool match = b.mode == mode_category(paper_mode[k]);
+      matched += match;
+      if (scenes[k] == "2p5") angle_2p5 = b.angle_deg;
+      const auto paper = paper_first_band.find(scenes[k]);
+      if (paper != paper_first_band.end()) {
+        onset[scenes[k]] = first < 0.0 ? NAN : first - paper->second;
+        onset_error += first < 0.0 ? 1.0 : std::abs(first - paper->second);
+      }
+      runs.row({reading.name, "tuffeau_" + scenes[k], number(confining[k], 3), first < 0.0 ? "" : number(100.0 * first, 4),
+                paper != paper_first_band.end() ? number(100.0 * paper->second, 3) : "", b.mode, paper_mode[k],
+                match ? "yes" : "no", number(b.angle_deg, 3), number(b.concentration, 3), number(b.crushed_fraction, 3),
+                number(c.peak * 1e-6, 4), number(c.mean_width * 1e3, 3), (c.dir / "final_state.png").string()});
+    }
+    const StudyCase bentheim = reading.set.empty() ? bentheim_sph
+                                                   : StudyCase{"bentheim_notched_" + reading.name, "bentheim_notched.toml", reading.set};
+    const CaseResult c = run_case(bentheim, o);
+    const auto particles = scene::read_csv(c.dir / "final_particles.csv");
+    const scene::Scene s = scene::load_scene(c.dir / "scene.toml");
+    const BandPattern b = band_pattern(particles.at("x"), particles.at("y"), particles.at("damage"), s.sph->spacing);
+    const bool neck = b.mode == "horizontal compaction band" && std::abs(b.offset - 0.5 * s.geometry.height) < 2.0e-3;
+    runs.row({reading.name, "bentheim_notched", "-250", number(100.0 * first_band_strain(c.dir / "curve.csv"), 4), "",
+              b.mode, "single compaction band through the neck", neck ? "yes" : "no", number(b.angle_deg, 3),
+              number(b.concentration, 3), number(b.crushed_fraction, 3), number(c.peak * 1e-6, 4),
+              number(c.mean_width * 1e3, 3), (c.dir / "final_state.png").string()});
+    // Score: Tuffeau modes matched plus one for the neck band; ties go to the smaller onset error.
+    const double points = matched + (neck ? 1.0 : 0.0);
+    score.row({reading.name, std::to_string(matched), number(100.0 * onset["2p5"], 3), number(100.0 * onset["4p0"], 3),
+               number(angle_2p5, 3), number(angle_2p5 - paper_angle_2p5, 3), neck ? "yes" : "no",
+               number(c.mean_width * 1e3, 3), number(c.mean_width * 1e3 / paper_neck_width_mm, 3),
+               number(c.peak * 1e-6, 4), number(points, 2)});
+    r.lines.push_back(reading.name + ": Tuffeau modes matched " + std::to_string(matched) + "/7, first band at -2.5/-4 MPa " +
+                      number(100.0 * onset["2p5"], 3) + "/" + number(100.0 * onset["4p0"], 3) +
+                      " % from the paper's, band angle at -2.5 MPa " + number(angle_2p5, 3) + " deg (paper 35); Bentheim " +
+                      b.mode + (neck ? " through the neck" : "") + ", FWHM " + number(c.mean_width * 1e3, 3) +
+                      " mm (paper 0.60), peak " + number(c.peak * 1e-6, 4) + " MPa");
+    if (points > best || (points == best && onset_error < best_onset)) best = points, best_onset = onset_error, winner = reading.name;
+  }
+  r.lines.push_back("measured winner: " + winner + " (score " + number(best, 2) + " of 8); the code's default reading is plastic" +
+                    std::string(winner == "plastic" ? ", which the measurement supports" : ": the measurement does not support it"));
+  r.lines.push_back("settings: " + travel_note(o) + "; maps: final_state.png of every run (readings_runs.csv, column map)");
+  r.files = {dir / "readings_runs.csv", dir / "readings_score.csv"};
+  return r;
+}
+
+SuiteReport tradeoff_suite(const SuiteOptions& options) {
+  SuiteOptions o = options;
+  o.speed_scale.reset();  // the speed scale is what this study varies
+  const fs::path dir = o.out / "tradeoff";
+  SuiteReport r;
+  struct Setting {
+    std::string label;
+    StudyCase study;
+  };
+  const std::vector<Setting> sph_settings = {
+      {"speed x4000", {"tradeoff_speed4000", "bentheim_notched.toml", {"sph.speed_scale=4000.0"}}},
+      {"speed x2000", {"tradeoff_speed2000", "bentheim_notched.toml", {"sph.speed_scale=2000.0"}}},
+      {"delta 1.0 mm", {"tradeoff_delta1.0", "bentheim_notched.toml", {"sph.delta=1.0e-3"}}},
+      {"delta 0.75 mm", {"tradeoff_delta0.75", "bentheim_notched.toml", {"sph.delta=0.75e-3"}}},
+      {"delta 0.5 mm, speed x1000 (reference)", bentheim_sph}};
+  const std::vector<Setting> fem_settings = {
+      {"h_e 2 mm", {"tradeoff_fem2.0", "bentheim_notched.toml", {"fem.element_size=2.0e-3"}, true}},
+      {"h_e 1 mm", {"tradeoff_fem1.0", "bentheim_notched.toml", {"fem.element_size=1.0e-3"}, true}},
+      {"h_e 0.5 mm (reference)", bentheim_fem}};
+  scene::CsvWriter t(dir / "tradeoff.csv", {"solver_id", "solver", "setting", "wall_s", "size", "peak_MPa",
+                                            "strain_at_peak_pct", "peak_error", "curve_rms_MPa", "curve_rms_over_peak",
+                                            "final_strain_pct", "run"});
+  for (int solver = 0; solver < 2; ++solver) {
+    const auto& settings = solver == 0 ? sph_settings : fem_settings;
+    const CaseResult reference = run_case(settings.back().study, o);
+    const Curve ref_curve = read_curve(reference.dir / "curve.csv");
+    for (const Setting& s : settings) {
+      const CaseResult c = &s == &settings.back() ? reference : run_case(s.study, o);
+      const CurveComparison d = compare_curves(read_curve(c.dir / "curve.csv"), ref_curve);
+      t.row({std::to_string(solver), solver == 0 ? "SPH" : "FEM", s.label, number(c.wall_seconds, 4), std::to_string(c.size),
+             number(c.peak * 1e-6, 5), number(100.0 * c.strain_at_peak, 4), number(d.relative_peak_difference, 4),
+             number(d.rms_distance * 1e-6, 4), number(d.rms_distance / reference.peak, 4), number(100.0 * c.final_strain, 4),
+             c.dir.string()});
+      r.lines.push_back(std::string(solver == 0 ? "SPH " : "FEM ") + s.label + ": " + number(c.wall_seconds, 4) + " s, peak " +
+                        number(c.peak * 1e-6, 4) + " MPa (" + number(100.0 * d.relative_peak_difference, 3) +
+                        " % from the reference), curve RMS " + number(d.rms_distance * 1e-6, 3) + " MPa" +
+                        (c.stopped ? ", stopped at the minimum load step at " + number(100.0 * c.final_strain, 3) + " %" : ""));
+    }
+  }
+  r.lines.push_back("settings: " + travel_note(o) + "; errors against the finest run of the same solver");
+  r.files = {dir / "tradeoff.csv"};
+  if (o.figures) {
+    const fs::path csv = dir / "tradeoff.csv";
+    auto series = [&](int solver, const std::string& y, const std::string& title) {
+      scene::PlotSeries s{csv, "wall_s", y, title};
+      s.only_where = "solver_id", s.only_value = solver, s.points = true;
+      return s;
+    };
+    scene::Panel p{"speed against accuracy, Bentheim notched (errors against each solver's finest run)", "wall time [s]",
+                   "relative error", "",
+                   {series(0, "peak_error", "SPH |peak error|"), series(0, "curve_rms_over_peak", "SPH curve RMS / peak"),
+                    series(1, "peak_error", "FEM |peak error|"), series(1, "curve_rms_over_peak", "FEM curve RMS / peak")}};
+    p.log_x = p.log_y = true;
+    scene::write_figure(dir / "tradeoff.png", {p});
+    r.files.push_back(dir / "tradeoff.png");
+  }
+  return r;
+}
+
+}  // namespace crushband::verification
