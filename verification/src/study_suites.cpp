@@ -244,36 +244,39 @@ SuiteReport tradeoff_suite(const SuiteOptions& options) {
   const fs::path dir = o.out / "tradeoff";
   SuiteReport r;
   struct Setting {
+    int family;  // 0: SPH time scaling, 1: SPH resolution, 2: FEM element size
     std::string label;
     StudyCase study;
   };
   const std::vector<Setting> sph_settings = {
-      {"speed x4000", {"tradeoff_speed4000", "bentheim_notched.toml", {"sph.speed_scale=4000.0"}}},
-      {"speed x2000", {"tradeoff_speed2000", "bentheim_notched.toml", {"sph.speed_scale=2000.0"}}},
-      {"delta 1.0 mm", {"tradeoff_delta1.0", "bentheim_notched.toml", {"sph.delta=1.0e-3"}}},
-      {"delta 0.75 mm", {"tradeoff_delta0.75", "bentheim_notched.toml", {"sph.delta=0.75e-3"}}},
-      {"delta 0.5 mm, speed x1000 (reference)", bentheim_sph}};
+      {0, "speed x4000", {"tradeoff_speed4000", "bentheim_notched.toml", {"sph.speed_scale=4000.0"}}},
+      {0, "speed x2000", {"tradeoff_speed2000", "bentheim_notched.toml", {"sph.speed_scale=2000.0"}}},
+      {1, "delta 1.0 mm", {"tradeoff_delta1.0", "bentheim_notched.toml", {"sph.delta=1.0e-3"}}},
+      {1, "delta 0.75 mm", {"tradeoff_delta0.75", "bentheim_notched.toml", {"sph.delta=0.75e-3"}}},
+      {0, "delta 0.5 mm, speed x1000 (reference)", bentheim_sph}};
   const std::vector<Setting> fem_settings = {
-      {"h_e 2 mm", {"tradeoff_fem2.0", "bentheim_notched.toml", {"fem.element_size=2.0e-3"}, true}},
-      {"h_e 1 mm", {"tradeoff_fem1.0", "bentheim_notched.toml", {"fem.element_size=1.0e-3"}, true}},
-      {"h_e 0.5 mm (reference)", bentheim_fem}};
-  scene::CsvWriter t(dir / "tradeoff.csv", {"solver_id", "solver", "setting", "wall_s", "size", "peak_MPa",
+      {2, "h_e 2 mm", {"tradeoff_fem2.0", "bentheim_notched.toml", {"fem.element_size=2.0e-3"}, true}},
+      {2, "h_e 1 mm", {"tradeoff_fem1.0", "bentheim_notched.toml", {"fem.element_size=1.0e-3"}, true}},
+      {2, "h_e 0.5 mm (reference)", bentheim_fem}};
+  scene::CsvWriter t(dir / "tradeoff.csv", {"family", "solver", "setting", "wall_s", "size", "steps", "peak_MPa",
                                             "strain_at_peak_pct", "peak_error", "curve_rms_MPa", "curve_rms_over_peak",
                                             "final_strain_pct", "run"});
-  for (int solver = 0; solver < 2; ++solver) {
-    const auto& settings = solver == 0 ? sph_settings : fem_settings;
-    const CaseResult reference = run_case(settings.back().study, o);
+  for (const auto* settings : {&sph_settings, &fem_settings}) {
+    const bool fem = settings == &fem_settings;
+    const CaseResult reference = run_case(settings->back().study, o);
     const Curve ref_curve = read_curve(reference.dir / "curve.csv");
-    for (const Setting& s : settings) {
-      const CaseResult c = &s == &settings.back() ? reference : run_case(s.study, o);
+    for (const Setting& s : *settings) {
+      const CaseResult c = &s == &settings->back() ? reference : run_case(s.study, o);
       const CurveComparison d = compare_curves(read_curve(c.dir / "curve.csv"), ref_curve);
-      t.row({std::to_string(solver), solver == 0 ? "SPH" : "FEM", s.label, number(c.wall_seconds, 4), std::to_string(c.size),
-             number(c.peak * 1e-6, 5), number(100.0 * c.strain_at_peak, 4), number(d.relative_peak_difference, 4),
-             number(d.rms_distance * 1e-6, 4), number(d.rms_distance / reference.peak, 4), number(100.0 * c.final_strain, 4),
-             c.dir.string()});
-      r.lines.push_back(std::string(solver == 0 ? "SPH " : "FEM ") + s.label + ": " + number(c.wall_seconds, 4) + " s, peak " +
-                        number(c.peak * 1e-6, 4) + " MPa (" + number(100.0 * d.relative_peak_difference, 3) +
-                        " % from the reference), curve RMS " + number(d.rms_distance * 1e-6, 3) + " MPa" +
+      t.row({std::to_string(s.family), fem ? "FEM" : "SPH", s.label, number(c.wall_seconds, 4), std::to_string(c.size),
+             std::to_string(c.steps), number(c.peak * 1e-6, 5), number(100.0 * c.strain_at_peak, 4),
+             number(d.relative_peak_difference, 4), number(d.rms_distance * 1e-6, 4), number(d.rms_distance / reference.peak, 4),
+             number(100.0 * c.final_strain, 4), c.dir.string()});
+      r.lines.push_back(std::string(fem ? "FEM " : "SPH ") + s.label + ": " + number(c.wall_seconds, 4) + " s, " +
+                        std::to_string(c.size) + (fem ? " dofs, " : " particles, ") + std::to_string(c.steps) +
+                        (fem ? " load steps" : " steps") + ", peak " + number(c.peak * 1e-6, 4) + " MPa (" +
+                        number(100.0 * d.relative_peak_difference, 3) + " % from the reference), curve RMS " +
+                        number(d.rms_distance * 1e-6, 3) + " MPa" +
                         (c.stopped ? ", stopped at the minimum load step at " + number(100.0 * c.final_strain, 3) + " %" : ""));
     }
   }
@@ -281,15 +284,19 @@ SuiteReport tradeoff_suite(const SuiteOptions& options) {
   r.files = {dir / "tradeoff.csv"};
   if (o.figures) {
     const fs::path csv = dir / "tradeoff.csv";
-    auto series = [&](int solver, const std::string& y, const std::string& title) {
+    auto series = [&](int family, const std::string& y, const std::string& title) {
       scene::PlotSeries s{csv, "wall_s", y, title};
-      s.only_where = "solver_id", s.only_value = solver, s.points = true;
+      s.only_where = "family", s.only_value = family, s.points = true;
       return s;
     };
     scene::Panel p{"speed against accuracy, Bentheim notched (errors against each solver's finest run)", "wall time [s]",
                    "relative error", "",
-                   {series(0, "peak_error", "SPH |peak error|"), series(0, "curve_rms_over_peak", "SPH curve RMS / peak"),
-                    series(1, "peak_error", "FEM |peak error|"), series(1, "curve_rms_over_peak", "FEM curve RMS / peak")}};
+                   {series(0, "peak_error", "SPH time scaling: |peak error|"),
+                    series(0, "curve_rms_over_peak", "SPH time scaling: curve RMS / peak"),
+                    series(1, "peak_error", "SPH resolution: |peak error|"),
+                    series(1, "curve_rms_over_peak", "SPH resolution: curve RMS / peak"),
+                    series(2, "peak_error", "FEM element size: |peak error|"),
+                    series(2, "curve_rms_over_peak", "FEM element size: curve RMS / peak")}};
     p.log_x = p.log_y = true;
     scene::write_figure(dir / "tradeoff.png", {p});
     r.files.push_back(dir / "tradeoff.png");
