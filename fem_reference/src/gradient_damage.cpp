@@ -87,6 +87,13 @@ struct GradientDamageSolver::Impl {
   AffineConstraints<double> hanging, increment_constraints;
   SparsityPattern sparsity;
   SparseMatrix<double> tangent;
+  // The tangent without constraints, for the derivatives of the platen reaction that the
+  // dissipation control needs, and the indicator of the top platen's u_y dofs.
+  SparsityPattern full_sparsity;
+  SparseMatrix<double> full_tangent;
+  Vector<double> top_indicator;
+  // The neck gauge: u_y dofs above and below the notches (over 80 % of the height without them).
+  types::global_dof_index neck_above = 0, neck_below = 0;
   Vector<double> solution, committed_solution, residual, full_residual;
   std::vector<bool> is_nonlocal_dof, is_uy_dof, top_y_dof, bottom_y_dof;
   std::vector<double> support_y;  // y of each dof's support point
@@ -192,6 +199,10 @@ struct GradientDamageSolver::Impl {
     DoFTools::make_sparsity_pattern(dof_handler, dsp, increment_constraints, false);
     sparsity.copy_from(dsp);
     tangent.reinit(sparsity);
+    DynamicSparsityPattern full_dsp(dof_handler.n_dofs());
+    DoFTools::make_sparsity_pattern(dof_handler, full_dsp);
+    full_sparsity.copy_from(full_dsp);
+    full_tangent.reinit(full_sparsity);
     for (auto* v : {&solution, &committed_solution, &residual, &full_residual}) v->reinit(dof_handler.n_dofs());
 
     // Which dofs are ε̄, and which are u_y on each platen (for the reactions).
@@ -222,6 +233,12 @@ struct GradientDamageSolver::Impl {
               (face->boundary_id() == top ? top_y_dof : bottom_y_dof)[face_dofs[i]] = true;
         }
     }
+
+    const double gauge = scene.geometry.notch ? scene.geometry.notch->height : 0.4 * scene.geometry.height;
+    neck_above = uy_dof_near(0.5 * scene.geometry.height + gauge);
+    neck_below = uy_dof_near(0.5 * scene.geometry.height - gauge);
+    top_indicator.reinit(dof_handler.n_dofs());
+    for (types::global_dof_index i = 0; i < top_indicator.size(); ++i) top_indicator(i) = top_y_dof[i] ? 1.0 : 0.0;
 
     // History: σ0 = σ_c·1 at every point, p_c0 from the scene's field (seeded, in point order).
     const std::size_t points = triangulation.n_active_cells() * quadrature.size();
@@ -383,6 +400,7 @@ struct GradientDamageSolver::Impl {
   // residual without constraints is kept for the reactions.
   bool assemble(std::string& failure) {
     tangent = 0.0;
+    full_tangent = 0.0;
     residual = 0.0;
     full_residual = 0.0;
     bool failed = false;
@@ -452,6 +470,7 @@ struct GradientDamageSolver::Impl {
       }
       increment_constraints.distribute_local_to_global(c.matrix, c.rhs, c.indices, tangent, residual);
       for (unsigned i = 0; i < c.indices.size(); ++i) full_residual(c.indices[i]) -= c.rhs(i);
+      full_tangent.add(c.indices, c.matrix);
     };
     WorkStream::run(dof_handler.begin_active(), dof_handler.end(), worker, copier, Scratch(fe, quadrature),
                     Copy(fe.n_dofs_per_cell()));
@@ -493,7 +512,7 @@ struct GradientDamageSolver::Impl {
     apply_platen_displacement(uy);
     double first_u = 0.0, first_e = 0.0;
     const double force_floor = 1e-12 * parameters.E * scene.geometry.width;
-    const double field_floor = 1e-12 * scene.geometry.width * scene.geometry.height;
+    const double field_floor = 1e-6 * parameters.kappa0 * scene.geometry.width * scene.geometry.height;
     for (int it = 0; it <= settings.max_iterations; ++it) {
       std::string failure;
       if (!assemble(failure)) {
@@ -533,6 +552,108 @@ struct GradientDamageSolver::Impl {
     return report;
   }
 
+  // Path-following steps: the platen displacement λ becomes an unknown and one scalar constraint
+  // g(a, λ) = 0 closes the system, solved by a bordered Newton with one factorisation:
+  // K x1 = −R, K x2 = −K_full·w (w: the top u_y dofs), δλ = −(g + g_a·x1)/(g_a·x2 + g_λ).
+  //  - dissipation (Gutiérrez 2004): the step releases Δτ, g = ½(F0·Δλ − λ0·ΔF) − Δτ with F the
+  //    platen reaction beyond the confinement (exact for secant damage; with plasticity an elastic
+  //    unloading also "releases" by this measure);
+  //  - neck (indirect displacement control, de Borst 1987): the shortening across the neck,
+  //    u_y(below) − u_y(above), takes a prescribed value; it keeps growing through a snap-back.
+  NewtonReport newton_constrained(bool dissipation, double target) {
+    NewtonReport report;
+    const double lambda0 = committed_top_displacement;
+    solution = committed_solution;
+    std::string failure;
+    if (!assemble(failure)) {
+      report.failure = failure;
+      return report;
+    }
+    const double F0 = full_residual * top_indicator;
+    double lambda = lambda0, first_u = 0.0, first_e = 0.0;
+    const double force_floor = 1e-12 * parameters.E * scene.geometry.width;
+    const double field_floor = 1e-6 * parameters.kappa0 * scene.geometry.width * scene.geometry.height;
+    Vector<double> k(solution.size()), h(solution.size()), x1(solution.size()), x2(solution.size());
+    for (int it = 0; it <= settings.max_iterations; ++it) {
+      if (it > 0 && !assemble(failure)) {
+        report.failure = failure;
+        return report;
+      }
+      const auto [ru, re] = residual_norms();
+      const double F = full_residual * top_indicator;
+      const double g = dissipation ? 0.5 * (F0 * (lambda - lambda0) - lambda0 * (F - F0)) - target
+                                   : solution(neck_below) - solution(neck_above) - target;
+      if (it == 0) {
+        first_u = std::max({ru, force_floor, std::abs(F0) * 1e-3});
+        first_e = std::max(re, field_floor);
+      }
+      report.residuals.push_back(ru / first_u);
+      report.nonlocal_residuals.push_back(re / first_e);
+      report.iterations = it;
+      if (!std::isfinite(ru) || !std::isfinite(re) || !std::isfinite(g)) {
+        report.failure = "non-finite residual";
+        return report;
+      }
+      if (it > 0 && ru <= settings.newton_tolerance * first_u && re <= settings.newton_tolerance * first_e &&
+          std::abs(g) <= 1e-6 * std::abs(target)) {
+        report.converged = true;
+        top_displacement = lambda;
+        return report;
+      }
+      if (it == settings.max_iterations) break;
+      SparseDirectUMFPACK direct;
+      try {
+        direct.initialize(tangent);
+      } catch (const std::exception& e) {
+        report.failure = std::string("singular tangent (UMFPACK): ") + e.what();
+        return report;
+      }
+      full_tangent.vmult(k, top_indicator);  // ∂R/∂λ
+      x1 = residual;
+      direct.solve(x1);
+      increment_constraints.distribute(x1);
+      x2 = k;
+      x2 *= -1.0;
+      increment_constraints.set_zero(x2);
+      direct.solve(x2);
+      increment_constraints.distribute(x2);
+      double ga_x1, ga_x2, g_lambda;
+      if (dissipation) {
+        full_tangent.Tvmult(h, top_indicator);  // ∂F/∂a
+        ga_x1 = -0.5 * lambda0 * (h * x1), ga_x2 = -0.5 * lambda0 * (h * x2);
+        g_lambda = 0.5 * F0 - 0.5 * lambda0 * (top_indicator * k);
+      } else {
+        ga_x1 = x1(neck_below) - x1(neck_above), ga_x2 = x2(neck_below) - x2(neck_above);
+        g_lambda = 0.0;
+      }
+      const double denominator = ga_x2 + g_lambda;
+      if (denominator == 0.0 || !std::isfinite(denominator)) {
+        report.failure = "the path constraint has no derivative";
+        return report;
+      }
+      const double dlambda = -(g + ga_x1) / denominator;
+      solution.add(1.0, x1, dlambda, x2);
+      solution.add(dlambda, top_indicator);
+      lambda += dlambda;
+      hanging.distribute(solution);
+    }
+    report.failure = "no convergence in " + std::to_string(settings.max_iterations) + " iterations";
+    return report;
+  }
+
+  // u_y of the vertex nearest (0, y): the ends of the neck gauge.
+  types::global_dof_index uy_dof_near(double y) const {
+    double best = INFINITY;
+    types::global_dof_index dof = 0;
+    for (const auto& cell : dof_handler.active_cell_iterators())
+      for (unsigned v = 0; v < cell->n_vertices(); ++v)
+        if (const double d = cell->vertex(v).distance(Point<2>(0.0, y)); d < best) {
+          best = d;
+          dof = cell->vertex_dof_index(v, 1);
+        }
+    return dof;
+  }
+
   // Cell values of the state (averages over the cell's points) for output and sampling.
   double cell_average(const typename Triangulation<2>::active_cell_iterator& cell,
                       const std::function<double(const material::State&)>& f) const {
@@ -554,6 +675,22 @@ NewtonReport GradientDamageSolver::solve(double top_displacement, double dt) {
   impl_->dt = dt;
   return impl_->newton(top_displacement);
 }
+
+NewtonReport GradientDamageSolver::solve_dissipation(double released, double dt) {
+  impl_->dt = dt;
+  return impl_->newton_constrained(true, released);
+}
+
+NewtonReport GradientDamageSolver::solve_neck(double shortening, double dt) {
+  impl_->dt = dt;
+  return impl_->newton_constrained(false, shortening);
+}
+
+double GradientDamageSolver::neck_shortening() const {
+  return impl_->committed_solution(impl_->neck_below) - impl_->committed_solution(impl_->neck_above);
+}
+
+double GradientDamageSolver::platen_displacement() const { return impl_->top_displacement; }
 
 void GradientDamageSolver::commit() {
   impl_->history = impl_->iterate;

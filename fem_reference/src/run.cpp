@@ -30,31 +30,64 @@ LoadPathResult follow_load_path(GradientDamageSolver& solver, const scene::Scene
                                 bool verbose) {
   const scene::FemSettings& f = *scene.fem;
   const double H = scene.geometry.height, direction = target >= 0.0 ? 1.0 : -1.0;
+  const double confinement = scene.loading.confining * scene.geometry.width;
   LoadPathResult out;
-  double strain = solver.measures().axial_strain, step_size = f.initial_step;
+  double strain = solver.measures().axial_strain, step_size = f.initial_step, dt = 0.0;
+  // Once damage grows, [fem] control may switch from the platen displacement to the energy
+  // released per step or to the neck shortening per step (`increment`).
+  scene::PathControl mode = scene::PathControl::displacement;
+  double increment = 0.0;
   int easy = 0;
+  auto report = [&](const NewtonReport& r, const char* mode, double size) {
+    if (!verbose) return;
+    std::fprintf(stderr, "gamma_a %.6e, %s %.3e: %s after %d:", strain, mode, size, r.converged ? "converged" : "failed",
+                 r.iterations);
+    for (std::size_t k = 0; k < r.residuals.size(); ++k)
+      std::fprintf(stderr, " (%.1e, %.1e)", r.residuals[k], r.nonlocal_residuals[k]);
+    std::fprintf(stderr, "%s%s\n", r.failure.empty() ? "" : " ", r.failure.c_str());
+  };
+  auto stop = [&](const NewtonReport& r, const char* what, double size, double minimum) {
+    char text[200];
+    std::snprintf(text, sizeof text, "%s %.3g below its minimum %.3g at gamma_a = %.6g (", what, size, minimum, strain);
+    out.diagnostic = text + r.failure + ")";
+    out.reached = strain;
+    return out;
+  };
   while (direction * (target - strain) > std::abs(target) * 1e-12) {
-    const double d = direction * std::min(step_size, direction * (target - strain));
-    const NewtonReport r = solver.solve(-(strain + d) * H, std::abs(d) * H / scene.loading.platen_speed);
-    if (verbose) {
-      std::fprintf(stderr, "gamma_a %.6e + %.3e: %s after %d:", strain, d, r.converged ? "converged" : "failed", r.iterations);
-      for (std::size_t k = 0; k < r.residuals.size(); ++k)
-        std::fprintf(stderr, " (%.1e, %.1e)", r.residuals[k], r.nonlocal_residuals[k]);
-      std::fprintf(stderr, "%s%s\n", r.failure.empty() ? "" : " ", r.failure.c_str());
-    }
-    if (!r.converged) {
-      solver.reject();
-      ++out.cuts;
-      step_size = 0.5 * std::abs(d);
-      easy = 0;
-      if (step_size < f.min_step) {
-        char text[160];
-        std::snprintf(text, sizeof text, "load step below [fem] min_step = %.3g at gamma_a = %.6g (", f.min_step, strain);
-        out.diagnostic = text + r.failure + ")";
-        out.reached = strain;
-        return out;
+    const Measures before = solver.measures();
+    const double shortening_before = solver.neck_shortening();
+    NewtonReport r;
+    double d = 0.0;
+    if (mode == scene::PathControl::displacement) {
+      d = direction * std::min(step_size, direction * (target - strain));
+      dt = std::abs(d) * H / scene.loading.platen_speed;
+      r = solver.solve(-(strain + d) * H, dt);
+      report(r, "dgamma", d);
+      if (!r.converged) {
+        solver.reject();
+        ++out.cuts;
+        step_size = 0.5 * std::abs(d);
+        easy = 0;
+        if (step_size < f.min_step) return stop(r, "load step", step_size, f.min_step);
+        continue;
       }
-      continue;
+    } else {
+      const bool dissipation = mode == scene::PathControl::dissipation;
+      r = dissipation ? solver.solve_dissipation(increment, dt)
+                      : solver.solve_neck(solver.neck_shortening() + increment, dt);
+      report(r, dissipation ? "released" : "neck shortening +", increment);
+      if (!r.converged) {
+        solver.reject();
+        ++out.cuts;
+        increment *= 0.5;
+        easy = 0;
+        // The smallest increment: that of a displacement step of min_step (energy at the current force).
+        const double minimum = dissipation ? std::abs(before.axial_force - confinement) * f.min_step * H
+                                           : f.min_step * H * 1e-2;
+        if (increment < minimum) return stop(r, dissipation ? "released energy" : "neck shortening step", increment, minimum);
+        continue;
+      }
+      d = -solver.platen_displacement() / H - strain;
     }
     solver.commit();
     strain += d;
@@ -63,7 +96,21 @@ LoadPathResult follow_load_path(GradientDamageSolver& solver, const scene::Scene
     out.reached = strain;
     if (!on_step(r, strain, d)) return out;
     easy = r.iterations <= 4 ? easy + 1 : 0;
+    if (mode != scene::PathControl::displacement) {
+      if (easy >= 3) increment *= 1.5, easy = 0;
+      continue;
+    }
     if (easy >= 3) step_size = std::min(1.5 * step_size, f.initial_step), easy = 0;
+    // Energy released by this displacement step, ½(F0Δλ − λ0ΔF): once damage grows, the path is
+    // followed by the release (it keeps increasing through a snap-back, the displacement does not).
+    const Measures after = solver.measures();
+    const double F0 = before.axial_force - confinement, F1 = after.axial_force - confinement;
+    const double lambda0 = -before.axial_strain * H, lambda1 = -after.axial_strain * H;
+    const double step_release = 0.5 * (F0 * (lambda1 - lambda0) - lambda0 * (F1 - F0));
+    if (f.control != scene::PathControl::displacement && after.max_damage > 0.0 && step_release > 0.0) {
+      mode = f.control;
+      increment = mode == scene::PathControl::dissipation ? step_release : solver.neck_shortening() - shortening_before;
+    }
   }
   out.completed = true;
   return out;

@@ -70,6 +70,9 @@ FemSettings read_fem(TableReader t, const Loading& loading) {
   f.newton_tolerance = t.number("newton_tolerance", Range::open(0.0, 1.0), f.newton_tolerance);
   f.max_iterations = t.integer("max_iterations", 1, 1000, f.max_iterations);
   f.viscous_time = t.number("viscous_time", Range::non_negative(), 0.0);
+  f.control = t.enumeration<PathControl>("control", {{"neck", PathControl::neck},
+                                                     {"dissipation", PathControl::dissipation},
+                                                     {"displacement", PathControl::displacement}});
   t.finish();
   return f;
 }

@@ -381,3 +381,36 @@ TEST(Fem, GradientDamageBandConvergesUnderRefinementWhileTheLocalOneShrinks) {
     }
   }
 }
+
+// Peerlings' bar with exponential softening (a = 0.99, b = 1000) snaps back: under platen
+// displacement control the load steps shrink to the minimum near the peak; the dissipation
+// control (exact for secant damage, Gutiérrez 2004) follows the curve through the snap-back.
+TEST(Fem, DissipationControlFollowsASnapBack) {
+  auto weak = [](double, double y) { return std::abs(y - 50.0) < 5.0 ? 0.9 : 1.0; };
+  auto run = [&](scene::PathControl control) {
+    scene::Scene s = peerlings_scene(1.0);
+    s.model.parameters.a = 0.99;
+    s.model.parameters.b = 1000.0;
+    s.fem->control = control;
+    s.fem->initial_step = 1e-6;  // of γ_a = −u/H: tension is negative
+    s.fem->min_step = 1e-10;
+    GradientDamageSolver solver(s, {.stiffness_scale = weak, .mesh_distortion = 0.0});
+    double peak = 0.0, last = 0.0, smallest_strain = 0.0, strain_at_peak = 0.0;
+    const fem::LoadPathResult path = fem::follow_load_path(solver, s, -3e-4, [&](const fem::NewtonReport&, double g, double) {
+      const double force = solver.measures().axial_force;
+      if (force > peak) peak = force, strain_at_peak = g;
+      last = force;
+      smallest_strain = std::min(smallest_strain, g);
+      return force > 0.2 * peak;  // far enough past the peak
+    });
+    std::printf("%s: peak %.4f at gamma %.3e, last force %.4f, %ld steps, %ld cuts, completed %d, %s\n",
+                control == scene::PathControl::dissipation ? "dissipation" : "displacement", peak, strain_at_peak, last,
+                path.steps, path.cuts, int(path.completed), path.diagnostic.c_str());
+    return std::pair{peak, last};
+  };
+  const auto [peak_u, last_u] = run(scene::PathControl::displacement);
+  const auto [peak_d, last_d] = run(scene::PathControl::dissipation);
+  EXPECT_GT(last_u, 0.8 * peak_u);  // displacement control stops near the peak
+  EXPECT_NEAR(peak_d / peak_u, 1.0, 0.01);
+  EXPECT_LT(last_d, 0.25 * peak_d);  // the dissipation control went far down the softening branch
+}

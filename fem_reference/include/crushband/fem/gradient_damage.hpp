@@ -56,6 +56,16 @@ class GradientDamageSolver {
   // Newton from the committed state to the top platen at u_y = top_displacement (negative
   // shortens), over the time dt of the viscous damage regularisation.
   NewtonReport solve(double top_displacement, double dt);
+  // Path following through snap-back (Gutiérrez 2004): the platen displacement becomes an
+  // unknown and the step releases the energy `released` = ½(F0·Δλ − λ0·ΔF) [J/m], F the platen
+  // reaction beyond the confinement and λ its displacement.
+  NewtonReport solve_dissipation(double released, double dt);
+  // Indirect displacement control (de Borst 1987): the shortening across the neck,
+  // u_y(below) − u_y(above) at x = 0, ± the notch height about mid-height (± 0.4 H without
+  // notches), takes the given value; λ follows.
+  NewtonReport solve_neck(double shortening, double dt);
+  double neck_shortening() const;  // of the committed state
+  double platen_displacement() const;  // of the current iterate
   void commit();  // the converged iterate becomes the history (MODEL.md: only converged steps)
   void reject();  // back to the committed solution
 

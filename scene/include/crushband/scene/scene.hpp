@@ -46,6 +46,8 @@ struct SphSettings {
   bool kernel_correction = false;  // gradient correction at free surfaces (MODEL.md §3)
 };
 
+enum class PathControl { displacement, dissipation, neck };
+
 struct FemSettings {
   double element_size = 0.0;   // [m]
   long degree_displacement = 2, degree_nonlocal = 1;
@@ -54,6 +56,7 @@ struct FemSettings {
   double newton_tolerance = 1e-8;
   long max_iterations = 25;
   double viscous_time = 0.0;   // τ of the viscous damage regularisation [s]; 0: rate-independent
+  PathControl control = PathControl::neck;  // how the path is followed once damage grows
 };
 
 struct OutputSettings {
