@@ -19,6 +19,9 @@
 #include <deal.II/grid/tria.h>
 #include <deal.II/lac/affine_constraints.h>
 #include <deal.II/lac/dynamic_sparsity_pattern.h>
+#include <deal.II/lac/precondition.h>
+#include <deal.II/lac/solver_cg.h>
+#include <deal.II/lac/solver_control.h>
 #include <deal.II/lac/sparse_direct.h>
 #include <deal.II/lac/sparse_matrix.h>
 #include <deal.II/lac/vector.h>
@@ -27,7 +30,6 @@
 
 #include <cmath>
 #include <fstream>
-#include <random>
 #include <set>
 
 #include "crushband/material/damage.hpp"
@@ -59,9 +61,7 @@ Tensor2 embed(const SymmetricTensor<2, 2>& e) {
 }
 
 bool in_notch(const scene::Geometry& g, const Point<2>& c) {
-  if (!g.notch) return false;
-  const double inward = 0.5 * g.width - std::abs(c[0]);
-  return inward < g.notch->depth * (1.0 - std::abs(c[1] - 0.5 * g.height) / (0.5 * g.notch->height));
+  return g.notch && scene::in_notch(*g.notch, 0.5 * g.width - std::abs(c[0]), c[1], 0.5 * g.height);
 }
 
 }  // namespace
@@ -94,14 +94,23 @@ struct GradientDamageSolver::Impl {
   Vector<double> top_indicator;
   // The neck gauge: u_y dofs above and below the notches (over 80 % of the height without them).
   types::global_dof_index neck_above = 0, neck_below = 0;
-  Vector<double> solution, committed_solution, residual, full_residual;
+  Vector<double> solution, committed_solution, residual, full_residual, committed_full_residual;
+  Vector<double> dissipation_gradient;  // ∂(σ_c V − Ψ)/∂a, for the dissipation control
   std::vector<bool> is_nonlocal_dof, is_uy_dof, top_y_dof, bottom_y_dof;
+
+  // Continuous Q1 field for the L2 projection of quadrature-point data to nodes (output).
+  FE_Q<2> projection_fe{1};
+  DoFHandler<2> projection_dofs;
+  AffineConstraints<double> projection_constraints;
+  SparsityPattern projection_sparsity;
+  SparseMatrix<double> projection_mass;
   std::vector<double> support_y;  // y of each dof's support point
 
   // Quadrature-point history (step-44): committed states, the current iterate, per-point E scale
   // and p_c0.
   std::vector<material::State> history, iterate;
   std::vector<double> stiffness_scale;
+  std::vector<double> point_weight;  // JxW of every point (small strain: the reference geometry)
   double top_displacement = 0.0, committed_top_displacement = 0.0, dt = 0.0;
 
   Impl(const scene::Scene& s, Customisation c)
@@ -125,13 +134,9 @@ struct GradientDamageSolver::Impl {
       throw scene::InputError(s.file.string() +
                               ": keys 'damage.l'/'damage.l_over_delta' belong to the gradient model; the integral "
                               "model's length is the kernel's (l² = A2 = 5h²/36)");
-    const scene::DamageSettings& d = s.model.damage;
-    // Same default length as the SPH run: l² = A2 = 5h²/36 with h = k_h Δ of [sph], or of the mesh.
-    const double h = s.sph ? s.sph->kh * s.sph->spacing : 1.5 * settings.element_size;
+    // Same default length as the SPH run: h = k_h Δ of [sph], or 1.5 × the element size.
     const double spacing = s.sph ? s.sph->spacing : settings.element_size;
-    l2 = d.length ? *d.length * *d.length
-         : d.length_over_spacing ? std::pow(*d.length_over_spacing * spacing, 2)
-                                 : 5.0 * h * h / 36.0;
+    l2 = scene::gradient_length_squared(s.model.damage, spacing, s.sph ? s.sph->kh * spacing : 1.5 * spacing);
     make_mesh();
     setup_system();
   }
@@ -203,7 +208,33 @@ struct GradientDamageSolver::Impl {
     DoFTools::make_sparsity_pattern(dof_handler, full_dsp);
     full_sparsity.copy_from(full_dsp);
     full_tangent.reinit(full_sparsity);
-    for (auto* v : {&solution, &committed_solution, &residual, &full_residual}) v->reinit(dof_handler.n_dofs());
+    for (auto* v : {&solution, &committed_solution, &residual, &full_residual, &committed_full_residual,
+                    &dissipation_gradient})
+      v->reinit(dof_handler.n_dofs());
+
+    projection_dofs.reinit(triangulation);
+    projection_dofs.distribute_dofs(projection_fe);
+    projection_constraints.clear();
+    DoFTools::make_hanging_node_constraints(projection_dofs, projection_constraints);
+    projection_constraints.close();
+    {
+      DynamicSparsityPattern p(projection_dofs.n_dofs());
+      DoFTools::make_sparsity_pattern(projection_dofs, p, projection_constraints, false);
+      projection_sparsity.copy_from(p);
+      projection_mass.reinit(projection_sparsity);
+      FEValues<2> v(projection_fe, quadrature, update_values | update_JxW_values);
+      FullMatrix<double> local(projection_fe.n_dofs_per_cell(), projection_fe.n_dofs_per_cell());
+      std::vector<types::global_dof_index> dofs(projection_fe.n_dofs_per_cell());
+      for (const auto& cell : projection_dofs.active_cell_iterators()) {
+        v.reinit(cell);
+        local = 0.0;
+        for (unsigned q = 0; q < quadrature.size(); ++q)
+          for (unsigned i = 0; i < local.m(); ++i)
+            for (unsigned j = 0; j < local.n(); ++j) local(i, j) += v.shape_value(i, q) * v.shape_value(j, q) * v.JxW(q);
+        cell->get_dof_indices(dofs);
+        projection_constraints.distribute_local_to_global(local, dofs, projection_mass);
+      }
+    }
 
     // Which dofs are ε̄, and which are u_y on each platen (for the reactions).
     is_nonlocal_dof.assign(dof_handler.n_dofs(), false);
@@ -245,16 +276,14 @@ struct GradientDamageSolver::Impl {
     history.clear();
     history.reserve(points);
     stiffness_scale.assign(points, 1.0);
-    std::mt19937_64 random(scene.heterogeneity ? scene.heterogeneity->seed : 0);
-    std::normal_distribution<double> normal(0.0, 1.0);
-    FEValues<2> values(fe, quadrature, update_quadrature_points);
+    point_weight.clear();
+    const std::vector<double> pc0 = scene::preconsolidation_field(scene, points);
+    FEValues<2> values(fe, quadrature, update_quadrature_points | update_JxW_values);
     for (const auto& cell : dof_handler.active_cell_iterators()) {
       values.reinit(cell);
       for (unsigned q = 0; q < quadrature.size(); ++q) {
-        const double pc0 = scene.heterogeneity
-                               ? parameters.pc0 * (1.0 + scene.heterogeneity->relative_sd * normal(random))
-                               : parameters.pc0;
-        history.push_back(material::initial_state(parameters, scene.loading.confining, pc0));
+        point_weight.push_back(values.JxW(q));
+        history.push_back(material::initial_state(parameters, scene.loading.confining, pc0[history.size()]));
         if (custom.stiffness_scale) {
           const Point<2>& x = values.quadrature_point(q);
           stiffness_scale[history.size() - 1] = custom.stiffness_scale(x[0], x[1]);
@@ -388,12 +417,12 @@ struct GradientDamageSolver::Impl {
 
   struct Copy {
     FullMatrix<double> matrix;
-    Vector<double> rhs;
+    Vector<double> rhs, dissipation_gradient;
     std::vector<types::global_dof_index> indices;
     bool failed = false;
     material::UpdateStatus status = material::UpdateStatus::ok;
     Point<2> where;
-    explicit Copy(unsigned n) : matrix(n, n), rhs(n), indices(n) {}
+    explicit Copy(unsigned n) : matrix(n, n), rhs(n), dissipation_gradient(n), indices(n) {}
   };
 
   // Residual R = [∫ sym∇v : (σ − σ_c·1); ∫ w (ε̄ − ε_eq) + l² ∇w·∇ε̄] and its tangent; the
@@ -403,6 +432,7 @@ struct GradientDamageSolver::Impl {
     full_tangent = 0.0;
     residual = 0.0;
     full_residual = 0.0;
+    dissipation_gradient = 0.0;
     bool failed = false;
     const double sigma_c = scene.loading.confining;
     auto worker = [&](const typename DoFHandler<2>::active_cell_iterator& cell, Scratch& s, Copy& c) {
@@ -410,6 +440,7 @@ struct GradientDamageSolver::Impl {
       cell->get_dof_indices(c.indices);
       c.matrix = 0.0;
       c.rhs = 0.0;
+      c.dissipation_gradient = 0.0;
       c.failed = false;
       s.values[displacement].get_function_symmetric_gradients(solution, s.strains);
       if (gradient) {
@@ -429,6 +460,10 @@ struct GradientDamageSolver::Impl {
         }
         iterate[point] = r.update.state;
         const Mandel stress = material::to_mandel(r.update.state.stress - sigma_c * Tensor2::Identity());
+        // ∂(σ_c V − Ψ)/∂ε with ∂Ψ/∂ε ≈ εᵉ:C_t (σ when elastic): the part of the dissipation's
+        // derivative that plastic flow makes first order.
+        const Mandel dissipation_rate = material::to_mandel(sigma_c * Tensor2::Identity()) -
+                                        r.update.tangent.transpose() * material::to_mandel(r.update.state.elastic_strain);
         const double JxW = s.values.JxW(q);
         for (unsigned i = 0; i < n; ++i)
           s.shape_strain[i] = fe.system_to_component_index(i).first < 2
@@ -438,6 +473,7 @@ struct GradientDamageSolver::Impl {
           const bool u_i = fe.system_to_component_index(i).first < 2;
           if (u_i) {
             c.rhs(i) -= s.shape_strain[i].dot(stress) * JxW;
+            c.dissipation_gradient(i) += s.shape_strain[i].dot(dissipation_rate) * JxW;
             const Mandel c_i = r.update.tangent.transpose() * s.shape_strain[i];
             for (unsigned j = 0; j < n; ++j) {
               if (fe.system_to_component_index(j).first < 2) c.matrix(i, j) += c_i.dot(s.shape_strain[j]) * JxW;
@@ -445,6 +481,9 @@ struct GradientDamageSolver::Impl {
             }
           } else {
             const double w_i = s.values[nonlocal].value(i, q);
+            // −∂Ψ/∂ε̄ = −½ εᵉ:∂σ/∂ε̄ (secant damage): the energy damage growth releases.
+            c.dissipation_gradient(i) -=
+                0.5 * material::to_mandel(r.update.state.elastic_strain).dot(r.dstress_dnonlocal) * w_i * JxW;
             const Tensor<1, 2> grad_w_i = s.values[nonlocal].gradient(i, q);
             c.rhs(i) -= (w_i * (s.nonlocal_values[q] - r.source) + l2 * grad_w_i * s.nonlocal_gradients[q]) * JxW;
             for (unsigned j = 0; j < n; ++j) {
@@ -469,7 +508,10 @@ struct GradientDamageSolver::Impl {
         return;
       }
       increment_constraints.distribute_local_to_global(c.matrix, c.rhs, c.indices, tangent, residual);
-      for (unsigned i = 0; i < c.indices.size(); ++i) full_residual(c.indices[i]) -= c.rhs(i);
+      for (unsigned i = 0; i < c.indices.size(); ++i) {
+        full_residual(c.indices[i]) -= c.rhs(i);
+        dissipation_gradient(c.indices[i]) += c.dissipation_gradient(i);
+      }
       full_tangent.add(c.indices, c.matrix);
     };
     WorkStream::run(dof_handler.begin_active(), dof_handler.end(), worker, copier, Scratch(fe, quadrature),
@@ -552,12 +594,29 @@ struct GradientDamageSolver::Impl {
     return report;
   }
 
+  // Energy dissipated from the committed state to the iterate (Verhoosel, Remmers & Gutiérrez
+  // 2009, the general form for dissipative materials): the work of the platen beyond the
+  // confinement, ½(F0 + F)Δλ (trapezoidal, exact in an elastic step), plus the confining
+  // pressure's work σ_c·ΔV on the volume change, minus the change of the stored energy ½σ:εᵉ.
+  // Zero for elastic loading and unloading alike, so it grows only by plastic flow or damage.
+  double dissipation_of_iterate(double F0, double F) const {
+    double volume_change = 0.0, stored = 0.0;
+    for (std::size_t p = 0; p < history.size(); ++p) {
+      const material::State &a = iterate[p], &b = history[p];
+      volume_change += point_weight[p] * (a.strain.trace() - b.strain.trace());
+      stored += point_weight[p] * 0.5 *
+                ((a.stress.array() * a.elastic_strain.array()).sum() - (b.stress.array() * b.elastic_strain.array()).sum());
+    }
+    return 0.5 * (F0 + F) * (top_displacement - committed_top_displacement) +
+           scene.loading.confining * volume_change - stored;
+  }
+
   // Path-following steps: the platen displacement λ becomes an unknown and one scalar constraint
   // g(a, λ) = 0 closes the system, solved by a bordered Newton with one factorisation:
   // K x1 = −R, K x2 = −K_full·w (w: the top u_y dofs), δλ = −(g + g_a·x1)/(g_a·x2 + g_λ).
-  //  - dissipation (Gutiérrez 2004): the step releases Δτ, g = ½(F0·Δλ − λ0·ΔF) − Δτ with F the
-  //    platen reaction beyond the confinement (exact for secant damage; with plasticity an elastic
-  //    unloading also "releases" by this measure);
+  //  - dissipation: the step dissipates Δτ, g = dissipation_of_iterate − Δτ, linearised with
+  //    ∂Ψ/∂ε ≈ εᵉ:C_t (dissipation_gradient), so g_a ≈ ½Δλ ∂F/∂a + ∂(σ_c V − Ψ)/∂a and
+  //    g_λ ≈ ½(F0 + F) + the same over the top platen's dofs;
   //  - neck (indirect displacement control, de Borst 1987): the shortening across the neck,
   //    u_y(below) − u_y(above), takes a prescribed value; it keeps growing through a snap-back.
   NewtonReport newton_constrained(bool dissipation, double target) {
@@ -581,7 +640,8 @@ struct GradientDamageSolver::Impl {
       }
       const auto [ru, re] = residual_norms();
       const double F = full_residual * top_indicator;
-      const double g = dissipation ? 0.5 * (F0 * (lambda - lambda0) - lambda0 * (F - F0)) - target
+      top_displacement = lambda;
+      const double g = dissipation ? dissipation_of_iterate(F0, F) - target
                                    : solution(neck_below) - solution(neck_above) - target;
       if (it == 0) {
         first_u = std::max({ru, force_floor, std::abs(F0) * 1e-3});
@@ -620,8 +680,10 @@ struct GradientDamageSolver::Impl {
       double ga_x1, ga_x2, g_lambda;
       if (dissipation) {
         full_tangent.Tvmult(h, top_indicator);  // ∂F/∂a
-        ga_x1 = -0.5 * lambda0 * (h * x1), ga_x2 = -0.5 * lambda0 * (h * x2);
-        g_lambda = 0.5 * F0 - 0.5 * lambda0 * (top_indicator * k);
+        h *= 0.5 * (lambda - lambda0);
+        h += dissipation_gradient;
+        ga_x1 = h * x1, ga_x2 = h * x2;
+        g_lambda = 0.5 * (F0 + F) + top_indicator * h;
       } else {
         ga_x1 = x1(neck_below) - x1(neck_above), ga_x2 = x2(neck_below) - x2(neck_above);
         g_lambda = 0.0;
@@ -631,8 +693,12 @@ struct GradientDamageSolver::Impl {
         report.failure = "the path constraint has no derivative";
         return report;
       }
-      const double dlambda = -(g + ga_x1) / denominator;
-      solution.add(1.0, x1, dlambda, x2);
+      // The bordered step with an approximate g_a can overshoot: at most one initial load step of
+      // platen travel per iteration, the whole correction scaled alike.
+      double dlambda = -(g + ga_x1) / denominator, scale = 1.0;
+      const double largest = settings.initial_step * scene.geometry.height;
+      if (std::abs(dlambda) > largest) scale = largest / std::abs(dlambda), dlambda *= scale;
+      solution.add(scale, x1, dlambda, x2);
       solution.add(dlambda, top_indicator);
       lambda += dlambda;
       hanging.distribute(solution);
@@ -652,6 +718,43 @@ struct GradientDamageSolver::Impl {
           dof = cell->vertex_dof_index(v, 1);
         }
     return dof;
+  }
+
+  // L2 projection of a quadrature-point quantity onto continuous Q1 nodal values.
+  Vector<double> project(const std::function<double(const material::State&)>& f) const {
+    Vector<double> rhs(projection_dofs.n_dofs()), nodal(projection_dofs.n_dofs());
+    FEValues<2> v(projection_fe, quadrature, update_values | update_JxW_values);
+    Vector<double> local(projection_fe.n_dofs_per_cell());
+    std::vector<types::global_dof_index> dofs(projection_fe.n_dofs_per_cell());
+    for (const auto& cell : projection_dofs.active_cell_iterators()) {
+      v.reinit(cell);
+      local = 0.0;
+      const std::size_t first = cell->active_cell_index() * quadrature.size();
+      for (unsigned q = 0; q < quadrature.size(); ++q)
+        for (unsigned i = 0; i < local.size(); ++i) local(i) += v.shape_value(i, q) * f(history[first + q]) * v.JxW(q);
+      cell->get_dof_indices(dofs);
+      projection_constraints.distribute_local_to_global(local, dofs, rhs);
+    }
+    SolverControl control(1000, 1e-14 * rhs.l2_norm() + 1e-300);
+    SolverCG<Vector<double>> cg(control);
+    PreconditionSSOR<SparseMatrix<double>> ssor;
+    ssor.initialize(projection_mass, 1.2);
+    cg.solve(projection_mass, nodal, rhs, ssor);
+    projection_constraints.distribute(nodal);
+    return nodal;
+  }
+
+  static const std::vector<std::pair<std::string, std::function<double(const material::State&)>>>& output_fields() {
+    static const std::vector<std::pair<std::string, std::function<double(const material::State&)>>> fields = {
+        {"damage", [](const material::State& s) { return s.damage; }},
+        {"kappa", [](const material::State& s) { return s.kappa; }},
+        {"pc", [](const material::State& s) { return s.pc; }},
+        {"eps_acc_p", [](const material::State& s) { return s.accumulated_plastic_strain; }},
+        {"stress_xx", [](const material::State& s) { return s.stress(0, 0); }},
+        {"stress_yy", [](const material::State& s) { return s.stress(1, 1); }},
+        {"stress_zz", [](const material::State& s) { return s.stress(2, 2); }},
+        {"stress_xy", [](const material::State& s) { return s.stress(0, 1); }}};
+    return fields;
   }
 
   // Cell values of the state (averages over the cell's points) for output and sampling.
@@ -692,9 +795,15 @@ double GradientDamageSolver::neck_shortening() const {
 
 double GradientDamageSolver::platen_displacement() const { return impl_->top_displacement; }
 
+double GradientDamageSolver::step_dissipation() const {
+  const Impl& m = *impl_;
+  return m.dissipation_of_iterate(m.committed_full_residual * m.top_indicator, m.full_residual * m.top_indicator);
+}
+
 void GradientDamageSolver::commit() {
   impl_->history = impl_->iterate;
   impl_->committed_solution = impl_->solution;
+  impl_->committed_full_residual = impl_->full_residual;
   impl_->committed_top_displacement = impl_->top_displacement;
 }
 
@@ -709,9 +818,9 @@ Measures GradientDamageSolver::measures() const {
   Measures out;
   const double W = m.scene.geometry.width, sigma_c = m.scene.loading.confining;
   double top_reaction = 0.0, bottom_reaction = 0.0;
-  for (types::global_dof_index i = 0; i < m.full_residual.size(); ++i) {
-    if (m.top_y_dof[i]) top_reaction += m.full_residual(i);
-    if (m.bottom_y_dof[i]) bottom_reaction += m.full_residual(i);
+  for (types::global_dof_index i = 0; i < m.committed_full_residual.size(); ++i) {
+    if (m.top_y_dof[i]) top_reaction += m.committed_full_residual(i);
+    if (m.bottom_y_dof[i]) bottom_reaction += m.committed_full_residual(i);
   }
   const double H = m.scene.geometry.height;
   out.axial_strain = -m.committed_top_displacement / H;
@@ -785,6 +894,15 @@ void set_threads(int threads) {
   MultithreadInfo::set_thread_limit(threads > 0 ? unsigned(threads) : numbers::invalid_unsigned_int);
 }
 
+std::vector<double> GradientDamageSolver::nodal_field(const std::string& name) const {
+  for (const auto& [field, f] : Impl::output_fields())
+    if (field == name) {
+      const Vector<double> v = impl_->project(f);
+      return {v.begin(), v.end()};
+    }
+  throw std::invalid_argument("no output field '" + name + "'");
+}
+
 std::size_t GradientDamageSolver::dofs() const { return impl_->dof_handler.n_dofs(); }
 std::size_t GradientDamageSolver::cells() const { return impl_->triangulation.n_active_cells(); }
 double GradientDamageSolver::width() const { return impl_->scene.geometry.width; }
@@ -799,21 +917,11 @@ void GradientDamageSolver::write_vtu(const std::filesystem::path& file) const {
       DataComponentInterpretation::component_is_part_of_vector, DataComponentInterpretation::component_is_part_of_vector,
       DataComponentInterpretation::component_is_scalar};
   out.add_data_vector(m.committed_solution, names, DataOut<2>::type_dof_data, kinds);
-  const std::vector<std::pair<std::string, std::function<double(const material::State&)>>> fields = {
-      {"damage", [](const material::State& s) { return s.damage; }},
-      {"kappa", [](const material::State& s) { return s.kappa; }},
-      {"pc", [](const material::State& s) { return s.pc; }},
-      {"eps_acc_p", [](const material::State& s) { return s.accumulated_plastic_strain; }},
-      {"stress_xx", [](const material::State& s) { return s.stress(0, 0); }},
-      {"stress_yy", [](const material::State& s) { return s.stress(1, 1); }},
-      {"stress_zz", [](const material::State& s) { return s.stress(2, 2); }},
-      {"stress_xy", [](const material::State& s) { return s.stress(0, 1); }}};
-  std::vector<Vector<double>> cell_data(fields.size(), Vector<double>(m.triangulation.n_active_cells()));
-  for (std::size_t k = 0; k < fields.size(); ++k) {
-    for (const auto& cell : m.triangulation.active_cell_iterators())
-      cell_data[k](cell->active_cell_index()) = m.cell_average(cell, fields[k].second);
-    out.add_data_vector(cell_data[k], fields[k].first, DataOut<2>::type_cell_data);
-  }
+  // The material state projected to nodes (L2, continuous Q1), one field each.
+  std::vector<Vector<double>> nodal;
+  for (const auto& [name, f] : Impl::output_fields()) nodal.push_back(m.project(f));
+  for (std::size_t k = 0; k < nodal.size(); ++k)
+    out.add_data_vector(m.projection_dofs, nodal[k], Impl::output_fields()[k].first);
   out.build_patches(unsigned(m.settings.degree_displacement));
   std::ofstream vtu(file);
   out.write_vtu(vtu);

@@ -1,4 +1,3 @@
-#include <algorithm>
 #include <chrono>
 #include <functional>
 #include <cstdio>
@@ -10,33 +9,21 @@
 #include "crushband/scene/csv.hpp"
 #include "crushband/scene/gnuplot.hpp"
 #include "crushband/scene/interrupt.hpp"
+#include "crushband/scene/pvd.hpp"
 
 namespace crushband::fem {
-
-namespace {
-
-void write_pvd(const std::filesystem::path& file, const std::vector<std::pair<double, std::string>>& entries) {
-  std::ofstream out(file);
-  out << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n<Collection>\n";
-  for (const auto& [strain, name] : entries)
-    out << "  <DataSet timestep=\"" << strain << "\" file=\"" << name << "\"/>\n";
-  out << "</Collection>\n</VTKFile>\n";
-}
-
-}  // namespace
 
 LoadPathResult follow_load_path(GradientDamageSolver& solver, const scene::Scene& scene, double target,
                                 const std::function<bool(const NewtonReport&, double, double)>& on_step,
                                 bool verbose) {
   const scene::FemSettings& f = *scene.fem;
   const double H = scene.geometry.height, direction = target >= 0.0 ? 1.0 : -1.0;
-  const double confinement = scene.loading.confining * scene.geometry.width;
   LoadPathResult out;
   double strain = solver.measures().axial_strain, step_size = f.initial_step, dt = 0.0;
   // Once damage grows, [fem] control may switch from the platen displacement to the energy
   // released per step or to the neck shortening per step (`increment`).
   scene::PathControl mode = scene::PathControl::displacement;
-  double increment = 0.0;
+  double increment = 0.0, first_increment = 0.0;
   int easy = 0;
   auto report = [&](const NewtonReport& r, const char* mode, double size) {
     if (!verbose) return;
@@ -54,7 +41,6 @@ LoadPathResult follow_load_path(GradientDamageSolver& solver, const scene::Scene
     return out;
   };
   while (direction * (target - strain) > std::abs(target) * 1e-12) {
-    const Measures before = solver.measures();
     const double shortening_before = solver.neck_shortening();
     NewtonReport r;
     double d = 0.0;
@@ -81,14 +67,14 @@ LoadPathResult follow_load_path(GradientDamageSolver& solver, const scene::Scene
         ++out.cuts;
         increment *= 0.5;
         easy = 0;
-        // The smallest increment: that of a displacement step of min_step (energy at the current force).
-        const double minimum = dissipation ? std::abs(before.axial_force - confinement) * f.min_step * H
-                                           : f.min_step * H * 1e-2;
+        // The smallest increment: the first one scaled as min_step is to initial_step.
+        const double minimum = first_increment * f.min_step / f.initial_step;
         if (increment < minimum) return stop(r, dissipation ? "released energy" : "neck shortening step", increment, minimum);
         continue;
       }
       d = -solver.platen_displacement() / H - strain;
     }
+    const double dissipated = solver.step_dissipation();
     solver.commit();
     strain += d;
     ++out.steps;
@@ -101,15 +87,12 @@ LoadPathResult follow_load_path(GradientDamageSolver& solver, const scene::Scene
       continue;
     }
     if (easy >= 3) step_size = std::min(1.5 * step_size, f.initial_step), easy = 0;
-    // Energy released by this displacement step, ½(F0Δλ − λ0ΔF): once damage grows, the path is
-    // followed by the release (it keeps increasing through a snap-back, the displacement does not).
-    const Measures after = solver.measures();
-    const double F0 = before.axial_force - confinement, F1 = after.axial_force - confinement;
-    const double lambda0 = -before.axial_strain * H, lambda1 = -after.axial_strain * H;
-    const double step_release = 0.5 * (F0 * (lambda1 - lambda0) - lambda0 * (F1 - F0));
-    if (f.control != scene::PathControl::displacement && after.max_damage > 0.0 && step_release > 0.0) {
+    // Once damage grows, the path is followed by the energy dissipated per step (it keeps growing
+    // through a snap-back, the platen displacement does not) or by the neck shortening.
+    if (f.control != scene::PathControl::displacement && solver.measures().max_damage > 0.0 && dissipated > 0.0) {
       mode = f.control;
-      increment = mode == scene::PathControl::dissipation ? step_release : solver.neck_shortening() - shortening_before;
+      increment = mode == scene::PathControl::dissipation ? dissipated : solver.neck_shortening() - shortening_before;
+      first_increment = increment;
     }
   }
   out.completed = true;
@@ -146,7 +129,7 @@ RunSummary run(const scene::Scene& scene, const RunOptions& o) {
     const std::string name = "solution_" + std::to_string(outputs.size()) + ".vtu";
     solver.write_vtu(o.out / name);
     outputs.emplace_back(strain, name);
-    write_pvd(o.out / "solution.pvd", outputs);
+    scene::write_pvd(o.out / "solution.pvd", outputs);
   };
   record(0, 0, 0.0);
   snapshot(0.0);
@@ -183,8 +166,7 @@ RunSummary run(const scene::Scene& scene, const RunOptions& o) {
     for (const CellSample& c : solver.cell_samples()) cells.row({c.x, c.y, c.accumulated_plastic_strain, c.damage, c.pc, c.kappa});
   }
   if (o.figures) {
-    std::string name = scene.name;
-    std::replace(name.begin(), name.end(), '_', ' ');
+    const std::string name = scene::plain_text(scene.name);
     const auto c = o.out / "curve.csv";
     scene::write_figure(o.out / "force_strain.png",
                         {{name + " (FEM): differential stress against axial strain", "axial strain γ_a [%]",

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <random>
 #include <sstream>
 
 namespace crushband::scene {
@@ -70,9 +71,9 @@ FemSettings read_fem(TableReader t, const Loading& loading) {
   f.newton_tolerance = t.number("newton_tolerance", Range::open(0.0, 1.0), f.newton_tolerance);
   f.max_iterations = t.integer("max_iterations", 1, 1000, f.max_iterations);
   f.viscous_time = t.number("viscous_time", Range::non_negative(), 0.0);
-  f.control = t.enumeration<PathControl>("control", {{"neck", PathControl::neck},
+  f.control = t.enumeration<PathControl>("control", {{"displacement", PathControl::displacement},
                                                      {"dissipation", PathControl::dissipation},
-                                                     {"displacement", PathControl::displacement}});
+                                                     {"neck", PathControl::neck}});
   t.finish();
   return f;
 }
@@ -87,15 +88,48 @@ OutputSettings read_output(TableReader t) {
 
 }  // namespace
 
-Scene load_scene(const std::filesystem::path& file) {
-  const toml::table doc = parse_file(file);
+namespace {
+
+// Sets one dotted key of `doc` to a TOML value, creating the tables on its way.
+void apply_override(toml::table& doc, const std::filesystem::path& file, const std::string& assignment) {
+  const auto eq = assignment.find('=');
+  const std::string key = eq == std::string::npos ? "" : assignment.substr(0, eq);
+  if (key.empty() || key.front() == '.' || key.back() == '.')
+    throw InputError(file.string() + ": override '" + assignment + "': expected key=value with a dotted key, e.g. sph.delta=0.4e-3");
+  toml::table value;
+  try {
+    value = toml::parse("v = " + assignment.substr(eq + 1));
+  } catch (const toml::parse_error& e) {
+    throw InputError(file.string() + ": override '" + assignment + "': the value is not TOML (" +
+                     std::string(e.description()) + "; strings need quotes)");
+  }
+  toml::table* t = &doc;
+  std::size_t begin = 0;
+  for (std::size_t dot; (dot = key.find('.', begin)) != std::string::npos; begin = dot + 1) {
+    const std::string part = key.substr(begin, dot - begin);
+    if (!t->contains(part)) t->insert(part, toml::table{});
+    t = (*t)[part].as_table();
+    if (!t) throw InputError(file.string() + ": override '" + assignment + "': " + part + " is not a table");
+  }
+  t->insert_or_assign(key.substr(begin), std::move(*value.get("v")));
+}
+
+}  // namespace
+
+Scene load_scene(const std::filesystem::path& file, std::span<const std::string> overrides) {
+  toml::table doc = parse_file(file);
+  for (const std::string& o : overrides) apply_override(doc, file, o);
   TableReader root(&doc, file, "");
   Scene s;
   s.file = file;
   {
-    std::ifstream in(file);
     std::ostringstream text;
-    text << in.rdbuf();
+    if (overrides.empty()) text << std::ifstream(file).rdbuf();
+    else {
+      text << "# " << file.string() << " with";
+      for (const std::string& o : overrides) text << " " << o;
+      text << "\n" << doc << "\n";
+    }
     s.text = text.str();
   }
   s.name = root.has("name") ? root.string("name") : file.stem().string();
@@ -111,6 +145,26 @@ Scene load_scene(const std::filesystem::path& file) {
   if (!s.sph && !s.fem) throw InputError(file.string() + ": a scene needs a [sph] or a [fem] section (or both)");
   root.finish();
   return s;
+}
+
+bool in_notch(const Notch& n, double inward, double y, double mid) {
+  return inward < n.depth * (1.0 - std::abs(y - mid) / (0.5 * n.height));
+}
+
+std::vector<double> preconsolidation_field(const Scene& scene, std::size_t n) {
+  const double mean = scene.model.parameters.pc0;
+  std::vector<double> pc0(n, mean);
+  if (!scene.heterogeneity) return pc0;
+  std::mt19937_64 random(scene.heterogeneity->seed);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  for (double& v : pc0) v = mean * (1.0 + scene.heterogeneity->relative_sd * normal(random));
+  return pc0;
+}
+
+double gradient_length_squared(const DamageSettings& d, double spacing, double h) {
+  if (d.length) return *d.length * *d.length;
+  if (d.length_over_spacing) return std::pow(*d.length_over_spacing * spacing, 2);
+  return 5.0 * h * h / 36.0;
 }
 
 }  // namespace crushband::scene

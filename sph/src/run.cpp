@@ -22,12 +22,12 @@ namespace {
 
 const std::vector<std::string> curve_columns = {
     "step", "time", "axial_strain", "axial_force", "axial_stress", "differential_stress", "von_mises_q",
-    "bottom_force", "kinetic_energy", "external_work", "ekin_over_wext"};
+    "bottom_force", "kinetic_energy", "external_work", "ekin_over_wext", "max_damage", "crushed_fraction"};
 
-std::vector<double> curve_row(const Solver& s) {
-  const Measures m = s.measures();
+std::vector<double> curve_row(const Solver& s, const Measures& m) {
   return {double(s.step_count()), s.time(), m.axial_strain, m.axial_force, m.axial_stress, m.differential_stress,
-          m.von_mises, m.bottom_force, m.kinetic_energy, m.external_work, m.quasi_static};
+          m.von_mises, m.bottom_force, m.kinetic_energy, m.external_work, m.quasi_static, m.max_damage,
+          m.crushed_fraction};
 }
 
 // The fields of a snapshot, in reusable buffers (one per field, particle-major).
@@ -81,8 +81,8 @@ void write_final_particles(const std::filesystem::path& file, const Solver& s) {
              p.state[i].kappa});
 }
 
-void write_figures(const std::filesystem::path& dir, std::string name) {
-  std::replace(name.begin(), name.end(), '_', ' ');  // '_' is a subscript in gnuplot's enhanced text
+void write_figures(const std::filesystem::path& dir, const std::string& run) {
+  const std::string name = scene::plain_text(run);
   const std::filesystem::path curve = dir / "curve.csv";
   scene::write_figure(dir / "force_strain.png",
                       {{name + ": differential stress against axial strain", "axial strain γ_a [%]", "stress [MPa]",
@@ -120,10 +120,10 @@ RunSummary run(const scene::Scene& scene, const RunOptions& o) {
   summary.particles = long(p.x.cols());
   summary.domain_particles = p.domain;
 
-  if (const double w = solver.gradient_self_weight(); w < 0.0)
-    std::cerr << "crushband: warning: " << scene.file.string()
-              << ": gradient damage with this l gives a negative self weight 1 − l²S = " << w
-              << " in Eq. 33: ε̄ will oscillate at the particle scale (l² ≤ A2 = 5h²/36 keeps it positive)\n";
+  if (const double f = solver.gradient_checkerboard_factor(); f < 0.0)
+    std::cerr << "crushband: warning: " << scene.file.string() << ": with this l the gradient form (Eq. 33) "
+              << (f < -1.0 ? "amplifies" : "flips the sign of") << " particle-scale noise in ε_eq (factor " << f
+              << " on the checkerboard mode; keep l below about 0.6Δ at k_h = 1.5, or use the integral model)\n";
 
   scene::CsvWriter curve = o.resume ? scene::CsvWriter(o.out / "curve.csv", curve_columns, double(solver.step_count()))
                                     : scene::CsvWriter(o.out / "curve.csv", curve_columns);
@@ -137,14 +137,13 @@ RunSummary run(const scene::Scene& scene, const RunOptions& o) {
   const long curve_every = std::max(1L, long(double(total) * sph.output_interval / scene.loading.final_strain / 20.0));
   const long snapshot_every = std::max(1L, long(double(total) * sph.output_interval / scene.loading.final_strain));
   if (!o.resume) {
-    curve.row(curve_row(solver));
+    curve.row(curve_row(solver, solver.measures()));
     fields.write(snapshots, solver);
   }
 
   auto record = [&](bool snapshot) {
-    const std::vector<double> row = curve_row(solver);
-    curve.row(row);
     const Measures m = solver.measures();
+    curve.row(curve_row(solver, m));
     if (m.differential_stress > summary.peak_differential_stress) {
       summary.peak_differential_stress = m.differential_stress;
       summary.strain_at_peak = m.axial_strain;

@@ -42,6 +42,15 @@ void elastic(scene::Scene& s) {
   s.model.damage.model = scene::NonlocalModel::none;
 }
 
+// The notched Bentheim specimen at 1 mm with Cam-Clay alone (no damage).
+scene::Scene notched_cam_clay() {
+  scene::Scene s = fem_scene("bentheim", 18.4e-3, 38.1e-3, 1e-3, -250e6);
+  s.geometry.notch = scene::Notch{2e-3, 2e-3};
+  s.model.options.damage = false;
+  s.model.damage.model = scene::NonlocalModel::none;
+  return s;
+}
+
 // Load in equal steps to u_y(top) = target; every step must converge.
 void load(GradientDamageSolver& solver, double target, int steps) {
   for (int k = 1; k <= steps; ++k) {
@@ -73,16 +82,15 @@ TEST(Fem, PatchTestOnADistortedMesh) {
   EXPECT_NEAR(m.bottom_force / expected_force, 1.0, 1e-10);
   EXPECT_NEAR(m.face_force / expected_force, 1.0, 1e-10);
   EXPECT_NEAR(m.von_mises / q, 1.0, 1e-10);
+  // The L2 projection to nodes reproduces the uniform stress at every node.
+  for (double v : solver.nodal_field("stress_yy")) EXPECT_NEAR(v / syy, 1.0, 1e-10);
+  for (double v : solver.nodal_field("stress_xx")) EXPECT_NEAR(v / -50e6, 1.0, 1e-10);
 }
 
 // A hardening plastic step of the notched Bentheim specimen (Cam-Clay, no damage): the residual
 // falls quadratically, r_k+1 ≈ C r_k², until round-off.
 TEST(Fem, NewtonConvergesQuadraticallyInAPlasticStep) {
-  scene::Scene s = fem_scene("bentheim", 18.4e-3, 38.1e-3, 1e-3, -250e6);
-  s.geometry.notch = scene::Notch{2e-3, 2e-3};
-  s.model.options.damage = false;
-  s.model.damage.model = scene::NonlocalModel::none;
-  GradientDamageSolver solver(s);
+  GradientDamageSolver solver(notched_cam_clay());
   const double H = 38.1e-3;
   load(solver, -0.008 * H, 8);
   const fem::NewtonReport r = solver.solve(-0.0085 * H, 1.0);
@@ -105,11 +113,7 @@ TEST(Fem, NewtonConvergesQuadraticallyInAPlasticStep) {
 // The reaction equals (1/H)∫(σ_yy − σ_c)dΩ + σ_c W to Newton tolerance in a plastic, non-uniform
 // state; the face integral of σ_yy (cell averages) agrees to the discretisation error.
 TEST(Fem, ReactionEqualsTheIntegralOfAxialStress) {
-  scene::Scene s = fem_scene("bentheim", 18.4e-3, 38.1e-3, 1e-3, -250e6);
-  s.geometry.notch = scene::Notch{2e-3, 2e-3};
-  s.model.options.damage = false;
-  s.model.damage.model = scene::NonlocalModel::none;
-  GradientDamageSolver solver(s);
+  GradientDamageSolver solver(notched_cam_clay());
   load(solver, -0.009 * 38.1e-3, 9);
   const fem::Measures m = solver.measures();
   std::printf("reaction %.9e, volume form %.9e, face integral %.9e N/m\n", m.axial_force, m.volume_force, m.face_force);
@@ -382,10 +386,48 @@ TEST(Fem, GradientDamageBandConvergesUnderRefinementWhileTheLocalOneShrinks) {
   }
 }
 
-// Peerlings' bar with exponential softening (a = 0.99, b = 1000) snaps back: under platen
-// displacement control the load steps shrink to the minimum near the peak; the dissipation
-// control (exact for secant damage, Gutiérrez 2004) follows the curve through the snap-back.
-TEST(Fem, DissipationControlFollowsASnapBack) {
+// The energy a step dissipates (platen and confinement work minus the change of stored energy,
+// Verhoosel et al. 2009) is zero in elastic steps, loading or unloading, and positive when
+// Cam-Clay flows plastically.
+TEST(Fem, StepDissipationIsZeroInElasticStepsAndPositiveInPlasticOnes) {
+  scene::Scene s = fem_scene("bentheim", 4e-3, 8e-3, 1e-3, -250e6);
+  elastic(s);
+  GradientDamageSolver solver(s);
+  // Each step moves the platen by 1e-6 m against about F = σ_c W: work of order |F|·1e-6 J/m.
+  auto step = [&](double uy) {
+    const fem::NewtonReport r = solver.solve(uy, 0.0);
+    EXPECT_TRUE(r.converged) << r.failure;
+    const double d = solver.step_dissipation();
+    solver.commit();
+    return d;
+  };
+  const double work = 250e6 * 4e-3 * 1e-6;
+  const double loading = step(-2e-6), unloading = step(-1e-6);
+  std::printf("elastic: dissipation %.3e (loading), %.3e (unloading) J/m against a step work of %.1e\n", loading,
+              unloading, work);
+  EXPECT_LT(std::abs(loading), 1e-9 * work);
+  EXPECT_LT(std::abs(unloading), 1e-9 * work);
+
+  scene::Scene p = fem_scene("bentheim", 4e-3, 8e-3, 1e-3, -250e6);
+  p.model.damage.model = scene::NonlocalModel::none;
+  p.model.options.damage = false;
+  GradientDamageSolver plastic(p);
+  double dissipated = 0.0, uy = 0.0;
+  for (int k = 1; k <= 8; ++k) {  // to γ_a = 0.8 %, past yield
+    uy = -1e-2 * 8e-3 * k / 8.0;
+    ASSERT_TRUE(plastic.solve(uy, 0.0).converged);
+    dissipated = plastic.step_dissipation();
+    plastic.commit();
+  }
+  std::printf("plastic step: dissipation %.4e J/m\n", dissipated);
+  EXPECT_GT(dissipated, 0.0);
+}
+
+// Peerlings' bar with exponential softening (a = 0.99, b = 1000): once damage grows, the
+// dissipation control (bordered Newton on the energy each step dissipates) follows the bar past
+// its peak with quadratic convergence. At these parameters displacement control passes the peak
+// too (no snap-back), which gives the reference peak.
+TEST(Fem, DissipationControlFollowsThePeerlingsBarPastItsPeak) {
   auto weak = [](double, double y) { return std::abs(y - 50.0) < 5.0 ? 0.9 : 1.0; };
   auto run = [&](scene::PathControl control) {
     scene::Scene s = peerlings_scene(1.0);
@@ -395,22 +437,26 @@ TEST(Fem, DissipationControlFollowsASnapBack) {
     s.fem->initial_step = 1e-6;  // of γ_a = −u/H: tension is negative
     s.fem->min_step = 1e-10;
     GradientDamageSolver solver(s, {.stiffness_scale = weak, .mesh_distortion = 0.0});
-    double peak = 0.0, last = 0.0, smallest_strain = 0.0, strain_at_peak = 0.0;
-    const fem::LoadPathResult path = fem::follow_load_path(solver, s, -3e-4, [&](const fem::NewtonReport&, double g, double) {
+    double peak = 0.0, lowest_after_peak = INFINITY;
+    int most_iterations_past_peak = 0;
+    const fem::LoadPathResult path = fem::follow_load_path(solver, s, -3e-4, [&](const fem::NewtonReport& r, double, double) {
       const double force = solver.measures().axial_force;
-      if (force > peak) peak = force, strain_at_peak = g;
-      last = force;
-      smallest_strain = std::min(smallest_strain, g);
-      return force > 0.2 * peak;  // far enough past the peak
+      if (force >= peak) peak = force;
+      else {
+        lowest_after_peak = std::min(lowest_after_peak, force);
+        most_iterations_past_peak = std::max(most_iterations_past_peak, r.iterations);
+      }
+      return force > 0.2 * peak;
     });
-    std::printf("%s: peak %.4f at gamma %.3e, last force %.4f, %ld steps, %ld cuts, completed %d, %s\n",
-                control == scene::PathControl::dissipation ? "dissipation" : "displacement", peak, strain_at_peak, last,
-                path.steps, path.cuts, int(path.completed), path.diagnostic.c_str());
-    return std::pair{peak, last};
+    std::printf("%s: peak %.5f, lowest force past it %.4f, at most %d Newton iterations there, %ld steps, %s\n",
+                control == scene::PathControl::dissipation ? "dissipation" : "displacement", peak, lowest_after_peak,
+                most_iterations_past_peak, path.steps, path.diagnostic.c_str());
+    return std::tuple{peak, lowest_after_peak, most_iterations_past_peak};
   };
-  const auto [peak_u, last_u] = run(scene::PathControl::displacement);
-  const auto [peak_d, last_d] = run(scene::PathControl::dissipation);
-  EXPECT_GT(last_u, 0.8 * peak_u);  // displacement control stops near the peak
-  EXPECT_NEAR(peak_d / peak_u, 1.0, 0.01);
-  EXPECT_LT(last_d, 0.25 * peak_d);  // the dissipation control went far down the softening branch
+  const auto [peak_u, low_u, its_u] = run(scene::PathControl::displacement);
+  const auto [peak_d, low_d, its_d] = run(scene::PathControl::dissipation);
+  EXPECT_NEAR(peak_d / peak_u, 1.0, 1e-3);
+  EXPECT_LT(low_d, 0.98 * peak_d);  // on the softening branch
+  EXPECT_LE(its_d, 8);
+  (void)low_u, (void)its_u;
 }

@@ -56,9 +56,9 @@ class GradientDamageSolver {
   // Newton from the committed state to the top platen at u_y = top_displacement (negative
   // shortens), over the time dt of the viscous damage regularisation.
   NewtonReport solve(double top_displacement, double dt);
-  // Path following through snap-back (Gutiérrez 2004): the platen displacement becomes an
-  // unknown and the step releases the energy `released` = ½(F0·Δλ − λ0·ΔF) [J/m], F the platen
-  // reaction beyond the confinement and λ its displacement.
+  // Path following through snap-back (Gutiérrez 2004; Verhoosel, Remmers & Gutiérrez 2009): the
+  // platen displacement becomes an unknown and the step dissipates `released` [J/m] (see
+  // step_dissipation).
   NewtonReport solve_dissipation(double released, double dt);
   // Indirect displacement control (de Borst 1987): the shortening across the neck,
   // u_y(below) − u_y(above) at x = 0, ± the notch height about mid-height (± 0.4 H without
@@ -66,6 +66,9 @@ class GradientDamageSolver {
   NewtonReport solve_neck(double shortening, double dt);
   double neck_shortening() const;  // of the committed state
   double platen_displacement() const;  // of the current iterate
+  // Energy the iterate dissipates beyond the committed state: platen and confinement work minus
+  // the change of stored elastic energy [J/m]. Zero in elastic steps, loading or unloading.
+  double step_dissipation() const;
   void commit();  // the converged iterate becomes the history (MODEL.md: only converged steps)
   void reject();  // back to the committed solution
 
@@ -74,6 +77,9 @@ class GradientDamageSolver {
   double accumulated_plastic_strain_at(double x, double y) const;  // cell value around (x, y)
   double damage_at(double x, double y) const;
   std::vector<CellSample> cell_samples() const;
+  // A state field of the output (damage, kappa, pc, eps_acc_p, stress_xx/yy/zz/xy) projected to
+  // the nodes of a continuous Q1 field (L2), as the VTU files carry it.
+  std::vector<double> nodal_field(const std::string& name) const;
   std::size_t dofs() const;
   std::size_t cells() const;
   double width() const;

@@ -4,7 +4,9 @@
 #include <cstdint>
 #include <filesystem>
 #include <optional>
+#include <span>
 #include <string>
+#include <vector>
 
 #include "crushband/scene/material_input.hpp"
 
@@ -56,7 +58,7 @@ struct FemSettings {
   double newton_tolerance = 1e-8;
   long max_iterations = 25;
   double viscous_time = 0.0;   // τ of the viscous damage regularisation [s]; 0: rate-independent
-  PathControl control = PathControl::neck;  // how the path is followed once damage grows
+  PathControl control = PathControl::displacement;  // how the path is followed once damage grows
 };
 
 struct OutputSettings {
@@ -77,6 +79,20 @@ struct Scene {
   std::string text;  // the file as read, stored with every output
 };
 
-Scene load_scene(const std::filesystem::path& file);
+// The scene of a file, with `overrides` ("table.key=value", TOML values) applied over it before
+// validation; the stored text is then the resulting document, so every output records them.
+Scene load_scene(const std::filesystem::path& file, std::span<const std::string> overrides = {});
+
+// Inside the V-notch whose opening spans the notch height at the lateral surface, centred at
+// `mid`, with its tip `depth` inside; `inward` is the distance from the nearest lateral surface.
+bool in_notch(const Notch& n, double inward, double y, double mid);
+
+// p_c0 of n material points in their order: the preset's value, or drawn from the scene's
+// normal field (SD relative to the mean) with its recorded seed.
+std::vector<double> preconsolidation_field(const Scene& scene, std::size_t n);
+
+// l² of the gradient model: from damage.l or damage.l_over_delta × spacing, by default
+// A2 = 5h²/36 of the 2D Wendland kernel (MODEL.md §3), so SPH and FEM share one length.
+double gradient_length_squared(const DamageSettings& d, double spacing, double h);
 
 }  // namespace crushband::scene
