@@ -87,7 +87,15 @@ struct GradientDamageSolver::Impl {
   AffineConstraints<double> hanging, increment_constraints;
   SparsityPattern sparsity;
   SparseMatrix<double> tangent;
+  // The tangent without constraints, for the derivatives of the platen reaction that the
+  // dissipation control needs, and the indicator of the top platen's u_y dofs.
+  SparsityPattern full_sparsity;
+  SparseMatrix<double> full_tangent;
+  Vector<double> top_indicator;
+  // The neck gauge: u_y dofs above and below the notches (over 80 % of the height without them).
+  types::global_dof_index neck_above = 0, neck_below = 0;
   Vector<double> solution, committed_solution, residual, full_residual, committed_full_residual;
+  Vector<double> dissipation_gradient;  // ∂(σ_c V − Ψ)/∂a, for the dissipation control
   std::vector<bool> is_nonlocal_dof, is_uy_dof, top_y_dof, bottom_y_dof;
 
   // Continuous Q1 field for the L2 projection of quadrature-point data to nodes (output).
@@ -102,6 +110,7 @@ struct GradientDamageSolver::Impl {
   // and p_c0.
   std::vector<material::State> history, iterate;
   std::vector<double> stiffness_scale;
+  std::vector<double> point_weight;  // JxW of every point (small strain: the reference geometry)
   double top_displacement = 0.0, committed_top_displacement = 0.0, dt = 0.0;
 
   Impl(const scene::Scene& s, Customisation c)
@@ -195,7 +204,12 @@ struct GradientDamageSolver::Impl {
     DoFTools::make_sparsity_pattern(dof_handler, dsp, increment_constraints, false);
     sparsity.copy_from(dsp);
     tangent.reinit(sparsity);
-    for (auto* v : {&solution, &committed_solution, &residual, &full_residual, &committed_full_residual})
+    DynamicSparsityPattern full_dsp(dof_handler.n_dofs());
+    DoFTools::make_sparsity_pattern(dof_handler, full_dsp);
+    full_sparsity.copy_from(full_dsp);
+    full_tangent.reinit(full_sparsity);
+    for (auto* v : {&solution, &committed_solution, &residual, &full_residual, &committed_full_residual,
+                    &dissipation_gradient})
       v->reinit(dof_handler.n_dofs());
 
     projection_dofs.reinit(triangulation);
@@ -251,16 +265,24 @@ struct GradientDamageSolver::Impl {
         }
     }
 
+    const double gauge = scene.geometry.notch ? scene.geometry.notch->height : 0.4 * scene.geometry.height;
+    neck_above = uy_dof_near(0.5 * scene.geometry.height + gauge);
+    neck_below = uy_dof_near(0.5 * scene.geometry.height - gauge);
+    top_indicator.reinit(dof_handler.n_dofs());
+    for (types::global_dof_index i = 0; i < top_indicator.size(); ++i) top_indicator(i) = top_y_dof[i] ? 1.0 : 0.0;
+
     // History: σ0 = σ_c·1 at every point, p_c0 from the scene's field (seeded, in point order).
     const std::size_t points = triangulation.n_active_cells() * quadrature.size();
     history.clear();
     history.reserve(points);
     stiffness_scale.assign(points, 1.0);
+    point_weight.clear();
     const std::vector<double> pc0 = scene::preconsolidation_field(scene, points);
-    FEValues<2> values(fe, quadrature, update_quadrature_points);
+    FEValues<2> values(fe, quadrature, update_quadrature_points | update_JxW_values);
     for (const auto& cell : dof_handler.active_cell_iterators()) {
       values.reinit(cell);
       for (unsigned q = 0; q < quadrature.size(); ++q) {
+        point_weight.push_back(values.JxW(q));
         history.push_back(material::initial_state(parameters, scene.loading.confining, pc0[history.size()]));
         if (custom.stiffness_scale) {
           const Point<2>& x = values.quadrature_point(q);
@@ -395,20 +417,22 @@ struct GradientDamageSolver::Impl {
 
   struct Copy {
     FullMatrix<double> matrix;
-    Vector<double> rhs;
+    Vector<double> rhs, dissipation_gradient;
     std::vector<types::global_dof_index> indices;
     bool failed = false;
     material::UpdateStatus status = material::UpdateStatus::ok;
     Point<2> where;
-    explicit Copy(unsigned n) : matrix(n, n), rhs(n), indices(n) {}
+    explicit Copy(unsigned n) : matrix(n, n), rhs(n), dissipation_gradient(n), indices(n) {}
   };
 
   // Residual R = [∫ sym∇v : (σ − σ_c·1); ∫ w (ε̄ − ε_eq) + l² ∇w·∇ε̄] and its tangent; the
   // residual without constraints is kept for the reactions.
   bool assemble(std::string& failure) {
     tangent = 0.0;
+    full_tangent = 0.0;
     residual = 0.0;
     full_residual = 0.0;
+    dissipation_gradient = 0.0;
     bool failed = false;
     const double sigma_c = scene.loading.confining;
     auto worker = [&](const typename DoFHandler<2>::active_cell_iterator& cell, Scratch& s, Copy& c) {
@@ -416,6 +440,7 @@ struct GradientDamageSolver::Impl {
       cell->get_dof_indices(c.indices);
       c.matrix = 0.0;
       c.rhs = 0.0;
+      c.dissipation_gradient = 0.0;
       c.failed = false;
       s.values[displacement].get_function_symmetric_gradients(solution, s.strains);
       if (gradient) {
@@ -435,6 +460,10 @@ struct GradientDamageSolver::Impl {
         }
         iterate[point] = r.update.state;
         const Mandel stress = material::to_mandel(r.update.state.stress - sigma_c * Tensor2::Identity());
+        // ∂(σ_c V − Ψ)/∂ε with ∂Ψ/∂ε ≈ εᵉ:C_t (σ when elastic): the part of the dissipation's
+        // derivative that plastic flow makes first order.
+        const Mandel dissipation_rate = material::to_mandel(sigma_c * Tensor2::Identity()) -
+                                        r.update.tangent.transpose() * material::to_mandel(r.update.state.elastic_strain);
         const double JxW = s.values.JxW(q);
         for (unsigned i = 0; i < n; ++i)
           s.shape_strain[i] = fe.system_to_component_index(i).first < 2
@@ -444,6 +473,7 @@ struct GradientDamageSolver::Impl {
           const bool u_i = fe.system_to_component_index(i).first < 2;
           if (u_i) {
             c.rhs(i) -= s.shape_strain[i].dot(stress) * JxW;
+            c.dissipation_gradient(i) += s.shape_strain[i].dot(dissipation_rate) * JxW;
             const Mandel c_i = r.update.tangent.transpose() * s.shape_strain[i];
             for (unsigned j = 0; j < n; ++j) {
               if (fe.system_to_component_index(j).first < 2) c.matrix(i, j) += c_i.dot(s.shape_strain[j]) * JxW;
@@ -451,6 +481,9 @@ struct GradientDamageSolver::Impl {
             }
           } else {
             const double w_i = s.values[nonlocal].value(i, q);
+            // −∂Ψ/∂ε̄ = −½ εᵉ:∂σ/∂ε̄ (secant damage): the energy damage growth releases.
+            c.dissipation_gradient(i) -=
+                0.5 * material::to_mandel(r.update.state.elastic_strain).dot(r.dstress_dnonlocal) * w_i * JxW;
             const Tensor<1, 2> grad_w_i = s.values[nonlocal].gradient(i, q);
             c.rhs(i) -= (w_i * (s.nonlocal_values[q] - r.source) + l2 * grad_w_i * s.nonlocal_gradients[q]) * JxW;
             for (unsigned j = 0; j < n; ++j) {
@@ -475,7 +508,11 @@ struct GradientDamageSolver::Impl {
         return;
       }
       increment_constraints.distribute_local_to_global(c.matrix, c.rhs, c.indices, tangent, residual);
-      for (unsigned i = 0; i < c.indices.size(); ++i) full_residual(c.indices[i]) -= c.rhs(i);
+      for (unsigned i = 0; i < c.indices.size(); ++i) {
+        full_residual(c.indices[i]) -= c.rhs(i);
+        dissipation_gradient(c.indices[i]) += c.dissipation_gradient(i);
+      }
+      full_tangent.add(c.indices, c.matrix);
     };
     WorkStream::run(dof_handler.begin_active(), dof_handler.end(), worker, copier, Scratch(fe, quadrature),
                     Copy(fe.n_dofs_per_cell()));
@@ -517,7 +554,7 @@ struct GradientDamageSolver::Impl {
     apply_platen_displacement(uy);
     double first_u = 0.0, first_e = 0.0;
     const double force_floor = 1e-12 * parameters.E * scene.geometry.width;
-    const double field_floor = 1e-12 * scene.geometry.width * scene.geometry.height;
+    const double field_floor = 1e-6 * parameters.kappa0 * scene.geometry.width * scene.geometry.height;
     for (int it = 0; it <= settings.max_iterations; ++it) {
       std::string failure;
       if (!assemble(failure)) {
@@ -555,6 +592,132 @@ struct GradientDamageSolver::Impl {
     }
     report.failure = "no convergence in " + std::to_string(settings.max_iterations) + " iterations";
     return report;
+  }
+
+  // Energy dissipated from the committed state to the iterate (Verhoosel, Remmers & Gutiérrez
+  // 2009, the general form for dissipative materials): the work of the platen beyond the
+  // confinement, ½(F0 + F)Δλ (trapezoidal, exact in an elastic step), plus the confining
+  // pressure's work σ_c·ΔV on the volume change, minus the change of the stored energy ½σ:εᵉ.
+  // Zero for elastic loading and unloading alike, so it grows only by plastic flow or damage.
+  double dissipation_of_iterate(double F0, double F) const {
+    double volume_change = 0.0, stored = 0.0;
+    for (std::size_t p = 0; p < history.size(); ++p) {
+      const material::State &a = iterate[p], &b = history[p];
+      volume_change += point_weight[p] * (a.strain.trace() - b.strain.trace());
+      stored += point_weight[p] * 0.5 *
+                ((a.stress.array() * a.elastic_strain.array()).sum() - (b.stress.array() * b.elastic_strain.array()).sum());
+    }
+    return 0.5 * (F0 + F) * (top_displacement - committed_top_displacement) +
+           scene.loading.confining * volume_change - stored;
+  }
+
+  // Path-following steps: the platen displacement λ becomes an unknown and one scalar constraint
+  // g(a, λ) = 0 closes the system, solved by a bordered Newton with one factorisation:
+  // K x1 = −R, K x2 = −K_full·w (w: the top u_y dofs), δλ = −(g + g_a·x1)/(g_a·x2 + g_λ).
+  //  - dissipation: the step dissipates Δτ, g = dissipation_of_iterate − Δτ, linearised with
+  //    ∂Ψ/∂ε ≈ εᵉ:C_t (dissipation_gradient), so g_a ≈ ½Δλ ∂F/∂a + ∂(σ_c V − Ψ)/∂a and
+  //    g_λ ≈ ½(F0 + F) + the same over the top platen's dofs;
+  //  - neck (indirect displacement control, de Borst 1987): the shortening across the neck,
+  //    u_y(below) − u_y(above), takes a prescribed value; it keeps growing through a snap-back.
+  NewtonReport newton_constrained(bool dissipation, double target) {
+    NewtonReport report;
+    const double lambda0 = committed_top_displacement;
+    solution = committed_solution;
+    std::string failure;
+    if (!assemble(failure)) {
+      report.failure = failure;
+      return report;
+    }
+    const double F0 = full_residual * top_indicator;
+    double lambda = lambda0, first_u = 0.0, first_e = 0.0;
+    const double force_floor = 1e-12 * parameters.E * scene.geometry.width;
+    const double field_floor = 1e-6 * parameters.kappa0 * scene.geometry.width * scene.geometry.height;
+    Vector<double> k(solution.size()), h(solution.size()), x1(solution.size()), x2(solution.size());
+    for (int it = 0; it <= settings.max_iterations; ++it) {
+      if (it > 0 && !assemble(failure)) {
+        report.failure = failure;
+        return report;
+      }
+      const auto [ru, re] = residual_norms();
+      const double F = full_residual * top_indicator;
+      top_displacement = lambda;
+      const double g = dissipation ? dissipation_of_iterate(F0, F) - target
+                                   : solution(neck_below) - solution(neck_above) - target;
+      if (it == 0) {
+        first_u = std::max({ru, force_floor, std::abs(F0) * 1e-3});
+        first_e = std::max(re, field_floor);
+      }
+      report.residuals.push_back(ru / first_u);
+      report.nonlocal_residuals.push_back(re / first_e);
+      report.iterations = it;
+      if (!std::isfinite(ru) || !std::isfinite(re) || !std::isfinite(g)) {
+        report.failure = "non-finite residual";
+        return report;
+      }
+      if (it > 0 && ru <= settings.newton_tolerance * first_u && re <= settings.newton_tolerance * first_e &&
+          std::abs(g) <= 1e-6 * std::abs(target)) {
+        report.converged = true;
+        top_displacement = lambda;
+        return report;
+      }
+      if (it == settings.max_iterations) break;
+      SparseDirectUMFPACK direct;
+      try {
+        direct.initialize(tangent);
+      } catch (const std::exception& e) {
+        report.failure = std::string("singular tangent (UMFPACK): ") + e.what();
+        return report;
+      }
+      full_tangent.vmult(k, top_indicator);  // ∂R/∂λ
+      x1 = residual;
+      direct.solve(x1);
+      increment_constraints.distribute(x1);
+      x2 = k;
+      x2 *= -1.0;
+      increment_constraints.set_zero(x2);
+      direct.solve(x2);
+      increment_constraints.distribute(x2);
+      double ga_x1, ga_x2, g_lambda;
+      if (dissipation) {
+        full_tangent.Tvmult(h, top_indicator);  // ∂F/∂a
+        h *= 0.5 * (lambda - lambda0);
+        h += dissipation_gradient;
+        ga_x1 = h * x1, ga_x2 = h * x2;
+        g_lambda = 0.5 * (F0 + F) + top_indicator * h;
+      } else {
+        ga_x1 = x1(neck_below) - x1(neck_above), ga_x2 = x2(neck_below) - x2(neck_above);
+        g_lambda = 0.0;
+      }
+      const double denominator = ga_x2 + g_lambda;
+      if (denominator == 0.0 || !std::isfinite(denominator)) {
+        report.failure = "the path constraint has no derivative";
+        return report;
+      }
+      // The bordered step with an approximate g_a can overshoot: at most one initial load step of
+      // platen travel per iteration, the whole correction scaled alike.
+      double dlambda = -(g + ga_x1) / denominator, scale = 1.0;
+      const double largest = settings.initial_step * scene.geometry.height;
+      if (std::abs(dlambda) > largest) scale = largest / std::abs(dlambda), dlambda *= scale;
+      solution.add(scale, x1, dlambda, x2);
+      solution.add(dlambda, top_indicator);
+      lambda += dlambda;
+      hanging.distribute(solution);
+    }
+    report.failure = "no convergence in " + std::to_string(settings.max_iterations) + " iterations";
+    return report;
+  }
+
+  // u_y of the vertex nearest (0, y): the ends of the neck gauge.
+  types::global_dof_index uy_dof_near(double y) const {
+    double best = INFINITY;
+    types::global_dof_index dof = 0;
+    for (const auto& cell : dof_handler.active_cell_iterators())
+      for (unsigned v = 0; v < cell->n_vertices(); ++v)
+        if (const double d = cell->vertex(v).distance(Point<2>(0.0, y)); d < best) {
+          best = d;
+          dof = cell->vertex_dof_index(v, 1);
+        }
+    return dof;
   }
 
   // L2 projection of a quadrature-point quantity onto continuous Q1 nodal values.
@@ -614,6 +777,27 @@ GradientDamageSolver::~GradientDamageSolver() = default;
 NewtonReport GradientDamageSolver::solve(double top_displacement, double dt) {
   impl_->dt = dt;
   return impl_->newton(top_displacement);
+}
+
+NewtonReport GradientDamageSolver::solve_dissipation(double released, double dt) {
+  impl_->dt = dt;
+  return impl_->newton_constrained(true, released);
+}
+
+NewtonReport GradientDamageSolver::solve_neck(double shortening, double dt) {
+  impl_->dt = dt;
+  return impl_->newton_constrained(false, shortening);
+}
+
+double GradientDamageSolver::neck_shortening() const {
+  return impl_->committed_solution(impl_->neck_below) - impl_->committed_solution(impl_->neck_above);
+}
+
+double GradientDamageSolver::platen_displacement() const { return impl_->top_displacement; }
+
+double GradientDamageSolver::step_dissipation() const {
+  const Impl& m = *impl_;
+  return m.dissipation_of_iterate(m.committed_full_residual * m.top_indicator, m.full_residual * m.top_indicator);
 }
 
 void GradientDamageSolver::commit() {

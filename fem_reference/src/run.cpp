@@ -19,31 +19,62 @@ LoadPathResult follow_load_path(GradientDamageSolver& solver, const scene::Scene
   const scene::FemSettings& f = *scene.fem;
   const double H = scene.geometry.height, direction = target >= 0.0 ? 1.0 : -1.0;
   LoadPathResult out;
-  double strain = solver.measures().axial_strain, step_size = f.initial_step;
+  double strain = solver.measures().axial_strain, step_size = f.initial_step, dt = 0.0;
+  // Once damage grows, [fem] control may switch from the platen displacement to the energy
+  // released per step or to the neck shortening per step (`increment`).
+  scene::PathControl mode = scene::PathControl::displacement;
+  double increment = 0.0, first_increment = 0.0;
   int easy = 0;
+  auto report = [&](const NewtonReport& r, const char* mode, double size) {
+    if (!verbose) return;
+    std::fprintf(stderr, "gamma_a %.6e, %s %.3e: %s after %d:", strain, mode, size, r.converged ? "converged" : "failed",
+                 r.iterations);
+    for (std::size_t k = 0; k < r.residuals.size(); ++k)
+      std::fprintf(stderr, " (%.1e, %.1e)", r.residuals[k], r.nonlocal_residuals[k]);
+    std::fprintf(stderr, "%s%s\n", r.failure.empty() ? "" : " ", r.failure.c_str());
+  };
+  auto stop = [&](const NewtonReport& r, const char* what, double size, double minimum) {
+    char text[200];
+    std::snprintf(text, sizeof text, "%s %.3g below its minimum %.3g at gamma_a = %.6g (", what, size, minimum, strain);
+    out.diagnostic = text + r.failure + ")";
+    out.reached = strain;
+    return out;
+  };
   while (direction * (target - strain) > std::abs(target) * 1e-12) {
-    const double d = direction * std::min(step_size, direction * (target - strain));
-    const NewtonReport r = solver.solve(-(strain + d) * H, std::abs(d) * H / scene.loading.platen_speed);
-    if (verbose) {
-      std::fprintf(stderr, "gamma_a %.6e + %.3e: %s after %d:", strain, d, r.converged ? "converged" : "failed", r.iterations);
-      for (std::size_t k = 0; k < r.residuals.size(); ++k)
-        std::fprintf(stderr, " (%.1e, %.1e)", r.residuals[k], r.nonlocal_residuals[k]);
-      std::fprintf(stderr, "%s%s\n", r.failure.empty() ? "" : " ", r.failure.c_str());
-    }
-    if (!r.converged) {
-      solver.reject();
-      ++out.cuts;
-      step_size = 0.5 * std::abs(d);
-      easy = 0;
-      if (step_size < f.min_step) {
-        char text[160];
-        std::snprintf(text, sizeof text, "load step below [fem] min_step = %.3g at gamma_a = %.6g (", f.min_step, strain);
-        out.diagnostic = text + r.failure + ")";
-        out.reached = strain;
-        return out;
+    const double shortening_before = solver.neck_shortening();
+    NewtonReport r;
+    double d = 0.0;
+    if (mode == scene::PathControl::displacement) {
+      d = direction * std::min(step_size, direction * (target - strain));
+      dt = std::abs(d) * H / scene.loading.platen_speed;
+      r = solver.solve(-(strain + d) * H, dt);
+      report(r, "dgamma", d);
+      if (!r.converged) {
+        solver.reject();
+        ++out.cuts;
+        step_size = 0.5 * std::abs(d);
+        easy = 0;
+        if (step_size < f.min_step) return stop(r, "load step", step_size, f.min_step);
+        continue;
       }
-      continue;
+    } else {
+      const bool dissipation = mode == scene::PathControl::dissipation;
+      r = dissipation ? solver.solve_dissipation(increment, dt)
+                      : solver.solve_neck(solver.neck_shortening() + increment, dt);
+      report(r, dissipation ? "released" : "neck shortening +", increment);
+      if (!r.converged) {
+        solver.reject();
+        ++out.cuts;
+        increment *= 0.5;
+        easy = 0;
+        // The smallest increment: the first one scaled as min_step is to initial_step.
+        const double minimum = first_increment * f.min_step / f.initial_step;
+        if (increment < minimum) return stop(r, dissipation ? "released energy" : "neck shortening step", increment, minimum);
+        continue;
+      }
+      d = -solver.platen_displacement() / H - strain;
     }
+    const double dissipated = solver.step_dissipation();
     solver.commit();
     strain += d;
     ++out.steps;
@@ -51,7 +82,18 @@ LoadPathResult follow_load_path(GradientDamageSolver& solver, const scene::Scene
     out.reached = strain;
     if (!on_step(r, strain, d)) return out;
     easy = r.iterations <= 4 ? easy + 1 : 0;
+    if (mode != scene::PathControl::displacement) {
+      if (easy >= 3) increment *= 1.5, easy = 0;
+      continue;
+    }
     if (easy >= 3) step_size = std::min(1.5 * step_size, f.initial_step), easy = 0;
+    // Once damage grows, the path is followed by the energy dissipated per step (it keeps growing
+    // through a snap-back, the platen displacement does not) or by the neck shortening.
+    if (f.control != scene::PathControl::displacement && solver.measures().max_damage > 0.0 && dissipated > 0.0) {
+      mode = f.control;
+      increment = mode == scene::PathControl::dissipation ? dissipated : solver.neck_shortening() - shortening_before;
+      first_increment = increment;
+    }
   }
   out.completed = true;
   return out;

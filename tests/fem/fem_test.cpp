@@ -385,3 +385,78 @@ TEST(Fem, GradientDamageBandConvergesUnderRefinementWhileTheLocalOneShrinks) {
     }
   }
 }
+
+// The energy a step dissipates (platen and confinement work minus the change of stored energy,
+// Verhoosel et al. 2009) is zero in elastic steps, loading or unloading, and positive when
+// Cam-Clay flows plastically.
+TEST(Fem, StepDissipationIsZeroInElasticStepsAndPositiveInPlasticOnes) {
+  scene::Scene s = fem_scene("bentheim", 4e-3, 8e-3, 1e-3, -250e6);
+  elastic(s);
+  GradientDamageSolver solver(s);
+  // Each step moves the platen by 1e-6 m against about F = σ_c W: work of order |F|·1e-6 J/m.
+  auto step = [&](double uy) {
+    const fem::NewtonReport r = solver.solve(uy, 0.0);
+    EXPECT_TRUE(r.converged) << r.failure;
+    const double d = solver.step_dissipation();
+    solver.commit();
+    return d;
+  };
+  const double work = 250e6 * 4e-3 * 1e-6;
+  const double loading = step(-2e-6), unloading = step(-1e-6);
+  std::printf("elastic: dissipation %.3e (loading), %.3e (unloading) J/m against a step work of %.1e\n", loading,
+              unloading, work);
+  EXPECT_LT(std::abs(loading), 1e-9 * work);
+  EXPECT_LT(std::abs(unloading), 1e-9 * work);
+
+  scene::Scene p = fem_scene("bentheim", 4e-3, 8e-3, 1e-3, -250e6);
+  p.model.damage.model = scene::NonlocalModel::none;
+  p.model.options.damage = false;
+  GradientDamageSolver plastic(p);
+  double dissipated = 0.0, uy = 0.0;
+  for (int k = 1; k <= 8; ++k) {  // to γ_a = 0.8 %, past yield
+    uy = -1e-2 * 8e-3 * k / 8.0;
+    ASSERT_TRUE(plastic.solve(uy, 0.0).converged);
+    dissipated = plastic.step_dissipation();
+    plastic.commit();
+  }
+  std::printf("plastic step: dissipation %.4e J/m\n", dissipated);
+  EXPECT_GT(dissipated, 0.0);
+}
+
+// Peerlings' bar with exponential softening (a = 0.99, b = 1000): once damage grows, the
+// dissipation control (bordered Newton on the energy each step dissipates) follows the bar past
+// its peak with quadratic convergence. At these parameters displacement control passes the peak
+// too (no snap-back), which gives the reference peak.
+TEST(Fem, DissipationControlFollowsThePeerlingsBarPastItsPeak) {
+  auto weak = [](double, double y) { return std::abs(y - 50.0) < 5.0 ? 0.9 : 1.0; };
+  auto run = [&](scene::PathControl control) {
+    scene::Scene s = peerlings_scene(1.0);
+    s.model.parameters.a = 0.99;
+    s.model.parameters.b = 1000.0;
+    s.fem->control = control;
+    s.fem->initial_step = 1e-6;  // of γ_a = −u/H: tension is negative
+    s.fem->min_step = 1e-10;
+    GradientDamageSolver solver(s, {.stiffness_scale = weak, .mesh_distortion = 0.0});
+    double peak = 0.0, lowest_after_peak = INFINITY;
+    int most_iterations_past_peak = 0;
+    const fem::LoadPathResult path = fem::follow_load_path(solver, s, -3e-4, [&](const fem::NewtonReport& r, double, double) {
+      const double force = solver.measures().axial_force;
+      if (force >= peak) peak = force;
+      else {
+        lowest_after_peak = std::min(lowest_after_peak, force);
+        most_iterations_past_peak = std::max(most_iterations_past_peak, r.iterations);
+      }
+      return force > 0.2 * peak;
+    });
+    std::printf("%s: peak %.5f, lowest force past it %.4f, at most %d Newton iterations there, %ld steps, %s\n",
+                control == scene::PathControl::dissipation ? "dissipation" : "displacement", peak, lowest_after_peak,
+                most_iterations_past_peak, path.steps, path.diagnostic.c_str());
+    return std::tuple{peak, lowest_after_peak, most_iterations_past_peak};
+  };
+  const auto [peak_u, low_u, its_u] = run(scene::PathControl::displacement);
+  const auto [peak_d, low_d, its_d] = run(scene::PathControl::dissipation);
+  EXPECT_NEAR(peak_d / peak_u, 1.0, 1e-3);
+  EXPECT_LT(low_d, 0.98 * peak_d);  // on the softening branch
+  EXPECT_LE(its_d, 8);
+  (void)low_u, (void)its_u;
+}
