@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 #include <vector>
 
 #include "crushband/verification/band_width.hpp"
@@ -47,4 +48,22 @@ TEST(BandWidth, KernelSamplingOfABandAddsTheKernelVariance) {
 TEST(BandWidth, NoPeakNoBand) {
   const std::vector<double> s = {0.0, 1.0, 2.0, 3.0, 4.0}, f(5, 0.0);
   EXPECT_FALSE(fit_gaussian(s, f).found);
+}
+
+// A constant baseline (diffuse plastic strain around the band) widens the plain fit of MODEL.md §7;
+// the fit with a baseline term recovers the band, also under seeded noise.
+TEST(BandWidth, FitWithABaselineRecoversTheBandOverDiffuseStrain) {
+  std::vector<double> s, f;
+  std::mt19937_64 random(11);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  for (int k = 0; k <= 300; ++k) {
+    s.push_back(k * 0.125e-3);
+    const double z = (s.back() - 19.0e-3) / 0.5e-3;
+    f.push_back(0.05 * (std::exp(-0.5 * z * z) + 0.2 + 0.01 * noise(random)));
+  }
+  const GaussianFit plain = fit_gaussian(s, f), with = fit_gaussian(s, f, true);
+  EXPECT_GT(plain.sigma / 0.5e-3 - 1.0, 0.1);
+  EXPECT_NEAR(with.sigma, 0.5e-3, 0.02 * 0.5e-3);
+  EXPECT_NEAR(with.baseline, 0.01, 0.001);
+  EXPECT_NEAR(with.amplitude, 0.05, 0.002);
 }
