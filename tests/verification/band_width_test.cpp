@@ -67,3 +67,14 @@ TEST(BandWidth, FitWithABaselineRecoversTheBandOverDiffuseStrain) {
   EXPECT_NEAR(with.baseline, 0.01, 0.001);
   EXPECT_NEAR(with.amplitude, 0.05, 0.002);
 }
+
+// A section crushed all along (the profile nearly flat) has no band: the fit says so instead of
+// returning a width larger than the specimen.
+TEST(BandWidth, AFlatProfileIsNoBand) {
+  std::vector<double> s, f;
+  for (int k = 0; k <= 150; ++k) {
+    s.push_back(k * 0.25e-3);
+    f.push_back(0.05 + 1e-4 * std::sin(300.0 * s.back()));
+  }
+  EXPECT_FALSE(fit_gaussian(s, f).found);
+}

@@ -62,7 +62,8 @@ GaussianFit fit_gaussian(std::span<const double> s, std::span<const double> f, b
   fit.fwhm = 2.0 * std::sqrt(2.0 * std::log(2.0)) * fit.sigma;
   fit.baseline = baseline ? p(3) : 0.0;
   fit.rms_misfit = std::sqrt(r.squaredNorm() / double(n)) / std::abs(fit.amplitude);
-  fit.found = true;
+  // A "band" wider than the sampled line is a flat profile (the whole section crushed), not a band.
+  fit.found = fit.fwhm < std::abs(s.back() - s.front()) && fit.amplitude > 0.0;
   return fit;
 }
 

@@ -36,6 +36,9 @@ std::string widths_text(const CaseResult& r) {
   return t;
 }
 
+// The mean FWHM, empty when no section holds a band.
+std::string mean_width_cell(const CaseResult& r) { return r.mean_width > 0.0 ? number(r.mean_width * 1e3, 4) : ""; }
+
 std::string width_cell(const CaseResult& r, std::size_t k) {
   return k < r.bands.size() && r.bands[k].fit.found ? number(r.bands[k].fit.fwhm * 1e3, 4) : "";
 }
@@ -60,7 +63,7 @@ SuiteReport compare_suite(const SuiteOptions& o) {
   for (const CaseResult* x : {&sph, &fem})
     t.row({x->study.fem ? "FEM" : "SPH", x->dir.string(), number(x->wall_seconds, 4), std::to_string(x->size),
            number(x->peak * 1e-6, 5), number(100.0 * x->strain_at_peak, 4), number(100.0 * x->final_strain, 4),
-           width_cell(*x, 0), width_cell(*x, 1), width_cell(*x, 2), number(x->mean_width * 1e3, 4)});
+           width_cell(*x, 0), width_cell(*x, 1), width_cell(*x, 2), mean_width_cell(*x)});
   r.lines.push_back("Bentheim notched (" + travel_note(o) + "): SPH peak " + number(sph.peak * 1e-6, 4) + " MPa at " +
                     number(100.0 * sph.strain_at_peak, 3) + " %, FEM " + number(fem.peak * 1e-6, 4) + " MPa at " +
                     number(100.0 * fem.strain_at_peak, 3) + " % (FEM " + (fem.stopped ? "stopped at the minimum load step at " : "ran to ") +
@@ -99,12 +102,12 @@ SuiteReport bentheim_study(const SuiteOptions& o, const std::string& name, const
   for (const StudyRow& row : rows) {
     const CaseResult c = run_case(row.study, o);
     t.row({number(row.value, 5), std::to_string(c.size), row.paper_particles ? std::to_string(row.paper_particles) : "",
-           width_cell(c, 0), width_cell(c, 1), width_cell(c, 2), number(c.mean_width * 1e3, 4),
+           width_cell(c, 0), width_cell(c, 1), width_cell(c, 2), mean_width_cell(c),
            number(row.paper_width_mm, 4), number(c.peak * 1e-6, 5), number(100.0 * c.strain_at_peak, 4),
            number(100.0 * c.final_strain, 4), number(c.max_quasi_static, 3), number(c.wall_seconds, 4),
            c.dir.string(), travel_note(o)});
     r.lines.push_back(what + " " + number(row.value, 4) + ": " + std::to_string(c.size) + " particles, FWHM " +
-                      widths_text(c) + " mm (mean " + number(c.mean_width * 1e3, 3) + ", paper " +
+                      widths_text(c) + " mm (mean " + (c.mean_width > 0.0 ? mean_width_cell(c) : std::string("no band")) + ", paper " +
                       number(row.paper_width_mm, 3) + "), peak " + number(c.peak * 1e-6, 4) + " MPa at " +
                       number(100.0 * c.strain_at_peak, 3) + " %" + (c.reused ? " (run reused)" : ""));
     runs.push_back({c, what + " " + number(row.value, 4)});
@@ -205,7 +208,7 @@ SuiteReport readings_suite(const SuiteOptions& o) {
       runs.row({reading.name, "tuffeau_" + scenes[k], number(confining[k], 3), first < 0.0 ? "" : number(100.0 * first, 4),
                 paper != paper_first_band.end() ? number(100.0 * paper->second, 3) : "", b.mode, paper_mode[k],
                 match ? "yes" : "no", number(b.angle_deg, 3), number(b.concentration, 3), number(b.crushed_fraction, 3),
-                number(c.peak * 1e-6, 4), number(c.mean_width * 1e3, 3), (c.dir / "final_state.png").string()});
+                number(c.peak * 1e-6, 4), mean_width_cell(c), (c.dir / "final_state.png").string()});
     }
     const StudyCase bentheim = reading.set.empty() ? bentheim_sph
                                                    : StudyCase{"bentheim_notched_" + reading.name, "bentheim_notched.toml", reading.set};
@@ -217,17 +220,17 @@ SuiteReport readings_suite(const SuiteOptions& o) {
     runs.row({reading.name, "bentheim_notched", "-250", number(100.0 * first_band_strain(c.dir / "curve.csv"), 4), "",
               b.mode, "single compaction band through the neck", neck ? "yes" : "no", number(b.angle_deg, 3),
               number(b.concentration, 3), number(b.crushed_fraction, 3), number(c.peak * 1e-6, 4),
-              number(c.mean_width * 1e3, 3), (c.dir / "final_state.png").string()});
+              mean_width_cell(c), (c.dir / "final_state.png").string()});
     // Score: Tuffeau modes matched plus one for the neck band; ties go to the smaller onset error.
     const double points = matched + (neck ? 1.0 : 0.0);
     score.row({reading.name, std::to_string(matched), number(100.0 * onset["2p5"], 3), number(100.0 * onset["4p0"], 3),
                number(angle_2p5, 3), number(angle_2p5 - paper_angle_2p5, 3), neck ? "yes" : "no",
-               number(c.mean_width * 1e3, 3), number(c.mean_width * 1e3 / paper_neck_width_mm, 3),
+               mean_width_cell(c), c.mean_width > 0.0 ? number(c.mean_width * 1e3 / paper_neck_width_mm, 3) : "",
                number(c.peak * 1e-6, 4), number(points, 2)});
     r.lines.push_back(reading.name + ": Tuffeau modes matched " + std::to_string(matched) + "/7, first band at -2.5/-4 MPa " +
                       number(100.0 * onset["2p5"], 3) + "/" + number(100.0 * onset["4p0"], 3) +
                       " % from the paper's, band angle at -2.5 MPa " + number(angle_2p5, 3) + " deg (paper 35); Bentheim " +
-                      b.mode + (neck ? " through the neck" : "") + ", FWHM " + number(c.mean_width * 1e3, 3) +
+                      b.mode + (neck ? " through the neck" : "") + ", FWHM " + mean_width_cell(c) +
                       " mm (paper 0.60), peak " + number(c.peak * 1e-6, 4) + " MPa");
     if (points > best || (points == best && onset_error < best_onset)) best = points, best_onset = onset_error, winner = reading.name;
   }

@@ -12,7 +12,7 @@ struct GaussianFit {
   double fwhm = 0.0;      // 2√(2 ln 2)·σ
   double baseline = 0.0;    // the constant c of a fit with a baseline
   double rms_misfit = 0.0;  // of the fit, relative to the amplitude
-  bool found = false;       // false when the samples carry no positive peak (no band to fit)
+  bool found = false;       // false without a positive peak, or when the fitted FWHM exceeds the line (flat profile)
 };
 
 // Least squares (Levenberg–Marquardt) from the sample maximum and its half-width; samples without
