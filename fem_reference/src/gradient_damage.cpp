@@ -69,6 +69,10 @@ bool in_notch(const scene::Geometry& g, const Point<2>& c) {
 struct GradientDamageSolver::Impl {
   scene::Scene scene;
   const scene::FemSettings& settings;
+  // What the path control needs assembled besides the tangent: the unconstrained tangent (both
+  // controls that make the platen displacement an unknown) and the dissipation's derivative.
+  const bool path_controlled = settings.control != scene::PathControl::displacement;
+  const bool dissipation_controlled = settings.control == scene::PathControl::dissipation;
   material::Parameters parameters;
   material::ModelOptions options;
   scene::NonlocalModel model;
@@ -429,7 +433,7 @@ struct GradientDamageSolver::Impl {
   // residual without constraints is kept for the reactions.
   bool assemble(std::string& failure) {
     tangent = 0.0;
-    full_tangent = 0.0;
+    if (path_controlled) full_tangent = 0.0;
     residual = 0.0;
     full_residual = 0.0;
     dissipation_gradient = 0.0;
@@ -461,9 +465,12 @@ struct GradientDamageSolver::Impl {
         iterate[point] = r.update.state;
         const Mandel stress = material::to_mandel(r.update.state.stress - sigma_c * Tensor2::Identity());
         // ∂(σ_c V − Ψ)/∂ε with ∂Ψ/∂ε ≈ εᵉ:C_t (σ when elastic): the part of the dissipation's
-        // derivative that plastic flow makes first order.
-        const Mandel dissipation_rate = material::to_mandel(sigma_c * Tensor2::Identity()) -
-                                        r.update.tangent.transpose() * material::to_mandel(r.update.state.elastic_strain);
+        // derivative that plastic flow makes first order. Only the dissipation control needs it.
+        const Mandel elastic_strain = material::to_mandel(r.update.state.elastic_strain);
+        const Mandel dissipation_rate =
+            dissipation_controlled
+                ? Mandel(material::to_mandel(sigma_c * Tensor2::Identity()) - r.update.tangent.transpose() * elastic_strain)
+                : Mandel::Zero();
         const double JxW = s.values.JxW(q);
         for (unsigned i = 0; i < n; ++i)
           s.shape_strain[i] = fe.system_to_component_index(i).first < 2
@@ -482,8 +489,7 @@ struct GradientDamageSolver::Impl {
           } else {
             const double w_i = s.values[nonlocal].value(i, q);
             // −∂Ψ/∂ε̄ = −½ εᵉ:∂σ/∂ε̄ (secant damage): the energy damage growth releases.
-            c.dissipation_gradient(i) -=
-                0.5 * material::to_mandel(r.update.state.elastic_strain).dot(r.dstress_dnonlocal) * w_i * JxW;
+            if (dissipation_controlled) c.dissipation_gradient(i) -= 0.5 * elastic_strain.dot(r.dstress_dnonlocal) * w_i * JxW;
             const Tensor<1, 2> grad_w_i = s.values[nonlocal].gradient(i, q);
             c.rhs(i) -= (w_i * (s.nonlocal_values[q] - r.source) + l2 * grad_w_i * s.nonlocal_gradients[q]) * JxW;
             for (unsigned j = 0; j < n; ++j) {
@@ -512,7 +518,7 @@ struct GradientDamageSolver::Impl {
         full_residual(c.indices[i]) -= c.rhs(i);
         dissipation_gradient(c.indices[i]) += c.dissipation_gradient(i);
       }
-      full_tangent.add(c.indices, c.matrix);
+      if (path_controlled) full_tangent.add(c.indices, c.matrix);
     };
     WorkStream::run(dof_handler.begin_active(), dof_handler.end(), worker, copier, Scratch(fe, quadrature),
                     Copy(fe.n_dofs_per_cell()));
@@ -579,12 +585,7 @@ struct GradientDamageSolver::Impl {
       }
       if (it == settings.max_iterations) break;
       SparseDirectUMFPACK direct;
-      try {
-        direct.initialize(tangent);
-      } catch (const std::exception& e) {
-        report.failure = std::string("singular tangent (UMFPACK): ") + e.what();
-        return report;
-      }
+      if (!factorise(direct, report)) return report;
       Vector<double> increment(residual);
       direct.solve(increment);
       increment_constraints.distribute(increment);
@@ -592,6 +593,17 @@ struct GradientDamageSolver::Impl {
     }
     report.failure = "no convergence in " + std::to_string(settings.max_iterations) + " iterations";
     return report;
+  }
+
+  // UMFPACK of the constrained tangent; a singular one ends the Newton loop with its diagnostic.
+  bool factorise(SparseDirectUMFPACK& direct, NewtonReport& report) const {
+    try {
+      direct.initialize(tangent);
+    } catch (const std::exception& e) {
+      report.failure = std::string("singular tangent (UMFPACK): ") + e.what();
+      return false;
+    }
+    return true;
   }
 
   // Energy dissipated from the committed state to the iterate (Verhoosel, Remmers & Gutiérrez
@@ -662,12 +674,7 @@ struct GradientDamageSolver::Impl {
       }
       if (it == settings.max_iterations) break;
       SparseDirectUMFPACK direct;
-      try {
-        direct.initialize(tangent);
-      } catch (const std::exception& e) {
-        report.failure = std::string("singular tangent (UMFPACK): ") + e.what();
-        return report;
-      }
+      if (!factorise(direct, report)) return report;
       full_tangent.vmult(k, top_indicator);  // ∂R/∂λ
       x1 = residual;
       direct.solve(x1);

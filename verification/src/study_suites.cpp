@@ -288,9 +288,7 @@ SuiteReport tradeoff_suite(const SuiteOptions& options) {
   if (o.figures) {
     const fs::path csv = dir / "tradeoff.csv";
     auto series = [&](int family, const std::string& y, const std::string& title) {
-      scene::PlotSeries s{csv, "wall_s", y, title};
-      s.only_where = "family", s.only_value = family, s.points = true;
-      return s;
+      return scene::rows_where({csv, "wall_s", y, title}, "family", family);
     };
     scene::Panel p{"speed against accuracy, Bentheim notched (errors against each solver's finest run)", "wall time [s]",
                    "relative error", "",

@@ -92,9 +92,7 @@ SuiteReport kernel_suite(const SuiteOptions& o) {
   if (o.figures) {
     const fs::path sweep = dir / "lattice_sweep.csv";
     auto series = [&](const std::string& y, int dim, const std::string& title) {
-      scene::PlotSeries s{sweep, "kh", y, title};
-      s.only_where = "dim", s.only_value = dim;
-      return s;
+      return scene::rows_where({sweep, "kh", y, title}, "dim", dim, false);
     };
     scene::Panel sums{"lattice sums against k_h = h/Δ (Wendland C2)", "k_h", "|deviation|", "",
                       {series("sum_minus_one", 2, "2D |Σ W V − 1|"), series("sum_minus_one", 3, "3D |Σ W V − 1|"),
@@ -168,9 +166,7 @@ SuiteReport laplacian_suite(const SuiteOptions& o) {
   if (o.figures) {
     const fs::path csv = dir / "laplacian.csv";
     auto series = [&](int id, const std::string& x, const std::string& title) {
-      scene::PlotSeries s{csv, x, "l2_error", title};
-      s.only_where = "series", s.only_value = id, s.points = true;
-      return s;
+      return scene::rows_where({csv, x, "l2_error", title}, "series", id);
     };
     scene::Panel lattice{"Morris Laplacian, refinement at fixed k_h = 1.5", "Δ", "relative L2 error", "",
                          {series(1, "delta", "sine, lattice"), series(2, "delta", "quadratic, lattice"),
@@ -302,9 +298,7 @@ SuiteReport bandwidth_suite(const SuiteOptions& o) {
   if (o.figures) {
     const fs::path csv = dir / "synthetic_profiles.csv";
     auto series = [&](const std::string& y, double baseline, const std::string& title) {
-      scene::PlotSeries s{csv, "fwhm_true_mm", y, title};
-      s.only_where = "baseline", s.only_value = baseline, s.points = true;
-      return s;
+      return scene::rows_where({csv, "fwhm_true_mm", y, title}, "baseline", baseline);
     };
     scene::Panel p{"band width fit on synthetic Gaussian profiles (all noise levels)", "true FWHM [mm]",
                    "fitted FWHM [mm]", "",

@@ -18,6 +18,13 @@ struct PlotSeries {
   bool points = false;      // linespoints instead of lines (tables of a few rows)
 };
 
+// The series restricted to the rows of a table whose `column` equals `value` (one curve per
+// group of a long table), drawn with points unless `points` is false.
+inline PlotSeries rows_where(PlotSeries s, const std::string& column, double value, bool points = true) {
+  s.only_where = column, s.only_value = value, s.points = points;
+  return s;
+}
+
 struct Panel {
   std::string title, xlabel, ylabel, y2label;
   std::vector<PlotSeries> series;
