@@ -161,12 +161,24 @@ SuiteReport readings_suite(const SuiteOptions& o) {
     std::string name;
     std::vector<std::string> set;
   };
-  const std::vector<Reading> readings = {
-      {"plastic", {}},  // the shipped scenes' reading (the code's default)
-      {"total_stress_free", {"damage.driver=\"total\"", "damage.strain_reference=\"stress_free\""}},
-      {"total_initial", {"damage.driver=\"total\"", "damage.strain_reference=\"initial\""}},
-      {"gated_stress_free", {"damage.driver=\"gated\"", "damage.strain_reference=\"stress_free\""}},
-      {"plastic_incremental", {"damage.stress_form=\"incremental\""}}};
+  // Every reading names all three keys, so the suite measures the same runs whatever the shipped scenes say.
+  const auto keys = [](const char* driver, const char* reference, const char* form) {
+    return std::vector<std::string>{std::string("damage.driver=\"") + driver + "\"",
+                                    std::string("damage.strain_reference=\"") + reference + "\"",
+                                    std::string("damage.stress_form=\"") + form + "\""};
+  };
+  const std::vector<Reading> readings = {{"plastic", keys("plastic", "stress_free", "secant")},
+                                         {"total_stress_free", keys("total", "stress_free", "secant")},
+                                         {"total_initial", keys("total", "initial", "secant")},
+                                         {"gated_stress_free", keys("gated", "stress_free", "secant")},
+                                         {"plastic_incremental", keys("plastic", "stress_free", "incremental")}};
+  const material::ModelOptions shipped = scene::load_scene(o.cases / "bentheim_notched.toml").model.options;
+  std::string shipped_reading = "none of these";
+  for (const Reading& candidate : readings) {
+    const material::ModelOptions m = scene::load_scene(o.cases / "bentheim_notched.toml", candidate.set).model.options;
+    if (m.driver == shipped.driver && m.strain_reference == shipped.strain_reference && m.stress_form == shipped.stress_form)
+      shipped_reading = candidate.name;
+  }
   // paper_results.toml [tuffeau.modes] and the first-band strains quoted there.
   const std::vector<std::string> scenes = {"1p0", "1p5", "2p5", "3p25", "4p0", "5p0", "6p0"};
   const std::vector<double> confining = {-1.0, -1.5, -2.5, -3.25, -4.0, -5.0, -6.0};
@@ -210,9 +222,7 @@ SuiteReport readings_suite(const SuiteOptions& o) {
                 match ? "yes" : "no", number(b.angle_deg, 3), number(b.concentration, 3), number(b.crushed_fraction, 3),
                 number(c.peak * 1e-6, 4), mean_width_cell(c), (c.dir / "final_state.png").string()});
     }
-    const StudyCase bentheim = reading.set.empty() ? bentheim_sph
-                                                   : StudyCase{"bentheim_notched_" + reading.name, "bentheim_notched.toml", reading.set};
-    const CaseResult c = run_case(bentheim, o);
+    const CaseResult c = run_case({"bentheim_notched_" + reading.name, "bentheim_notched.toml", reading.set}, o);
     const auto particles = scene::read_csv(c.dir / "final_particles.csv");
     const scene::Scene s = scene::load_scene(c.dir / "scene.toml");
     const BandPattern b = band_pattern(particles.at("x"), particles.at("y"), particles.at("damage"), s.sph->spacing);
@@ -234,8 +244,9 @@ SuiteReport readings_suite(const SuiteOptions& o) {
                       " mm (paper 0.60), peak " + number(c.peak * 1e-6, 4) + " MPa");
     if (points > best || (points == best && onset_error < best_onset)) best = points, best_onset = onset_error, winner = reading.name;
   }
-  r.lines.push_back("measured winner: " + winner + " (score " + number(best, 2) + " of 8); the code's default reading is plastic" +
-                    std::string(winner == "plastic" ? ", which the measurement supports" : ": the measurement does not support it"));
+  r.lines.push_back("measured winner: " + winner + " (score " + number(best, 2) + " of 8); the shipped scenes' reading is " +
+                    shipped_reading +
+                    (winner == shipped_reading ? ", which the measurement supports" : ": the measurement does not support it"));
   r.lines.push_back("settings: " + travel_note(o) + "; maps: final_state.png of every run (readings_runs.csv, column map)");
   r.files = {dir / "readings_runs.csv", dir / "readings_score.csv"};
   return r;
