@@ -45,7 +45,7 @@ void write_figure(const std::filesystem::path& png, const std::vector<Panel>& pa
   gp << "set terminal pngcairo size " << width << "," << height_per_panel * panels.size()
      << " enhanced font 'Sans,10'\n"
      << "set output " << quoted(png.string()) << "\n"
-     << "set datafile separator ','\nset grid\nset key top left\n"
+     << "set datafile separator ','\nset grid\nset key below\n"
      << "set multiplot layout " << panels.size() << ",1\n";
   for (const Panel& p : panels) {
     gp << "set title " << quoted(p.title) << "\nset xlabel " << quoted(p.xlabel) << "\nset ylabel "
