@@ -208,10 +208,12 @@ struct GradientDamageSolver::Impl {
     DoFTools::make_sparsity_pattern(dof_handler, dsp, increment_constraints, false);
     sparsity.copy_from(dsp);
     tangent.reinit(sparsity);
-    DynamicSparsityPattern full_dsp(dof_handler.n_dofs());
-    DoFTools::make_sparsity_pattern(dof_handler, full_dsp);
-    full_sparsity.copy_from(full_dsp);
-    full_tangent.reinit(full_sparsity);
+    if (path_controlled) {
+      DynamicSparsityPattern full_dsp(dof_handler.n_dofs());
+      DoFTools::make_sparsity_pattern(dof_handler, full_dsp);
+      full_sparsity.copy_from(full_dsp);
+      full_tangent.reinit(full_sparsity);
+    }
     for (auto* v : {&solution, &committed_solution, &residual, &full_residual, &committed_full_residual,
                     &dissipation_gradient})
       v->reinit(dof_handler.n_dofs());
@@ -436,7 +438,7 @@ struct GradientDamageSolver::Impl {
     if (path_controlled) full_tangent = 0.0;
     residual = 0.0;
     full_residual = 0.0;
-    dissipation_gradient = 0.0;
+    if (dissipation_controlled) dissipation_gradient = 0.0;
     bool failed = false;
     const double sigma_c = scene.loading.confining;
     auto worker = [&](const typename DoFHandler<2>::active_cell_iterator& cell, Scratch& s, Copy& c) {
@@ -444,7 +446,7 @@ struct GradientDamageSolver::Impl {
       cell->get_dof_indices(c.indices);
       c.matrix = 0.0;
       c.rhs = 0.0;
-      c.dissipation_gradient = 0.0;
+      if (dissipation_controlled) c.dissipation_gradient = 0.0;
       c.failed = false;
       s.values[displacement].get_function_symmetric_gradients(solution, s.strains);
       if (gradient) {
@@ -480,7 +482,7 @@ struct GradientDamageSolver::Impl {
           const bool u_i = fe.system_to_component_index(i).first < 2;
           if (u_i) {
             c.rhs(i) -= s.shape_strain[i].dot(stress) * JxW;
-            c.dissipation_gradient(i) += s.shape_strain[i].dot(dissipation_rate) * JxW;
+            if (dissipation_controlled) c.dissipation_gradient(i) += s.shape_strain[i].dot(dissipation_rate) * JxW;
             const Mandel c_i = r.update.tangent.transpose() * s.shape_strain[i];
             for (unsigned j = 0; j < n; ++j) {
               if (fe.system_to_component_index(j).first < 2) c.matrix(i, j) += c_i.dot(s.shape_strain[j]) * JxW;
@@ -514,10 +516,9 @@ struct GradientDamageSolver::Impl {
         return;
       }
       increment_constraints.distribute_local_to_global(c.matrix, c.rhs, c.indices, tangent, residual);
-      for (unsigned i = 0; i < c.indices.size(); ++i) {
-        full_residual(c.indices[i]) -= c.rhs(i);
-        dissipation_gradient(c.indices[i]) += c.dissipation_gradient(i);
-      }
+      for (unsigned i = 0; i < c.indices.size(); ++i) full_residual(c.indices[i]) -= c.rhs(i);
+      if (dissipation_controlled)
+        for (unsigned i = 0; i < c.indices.size(); ++i) dissipation_gradient(c.indices[i]) += c.dissipation_gradient(i);
       if (path_controlled) full_tangent.add(c.indices, c.matrix);
     };
     WorkStream::run(dof_handler.begin_active(), dof_handler.end(), worker, copier, Scratch(fe, quadrature),
@@ -669,7 +670,6 @@ struct GradientDamageSolver::Impl {
       if (it > 0 && ru <= settings.newton_tolerance * first_u && re <= settings.newton_tolerance * first_e &&
           std::abs(g) <= 1e-6 * std::abs(target)) {
         report.converged = true;
-        top_displacement = lambda;
         return report;
       }
       if (it == settings.max_iterations) break;

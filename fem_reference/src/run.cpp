@@ -25,9 +25,9 @@ LoadPathResult follow_load_path(GradientDamageSolver& solver, const scene::Scene
   scene::PathControl mode = scene::PathControl::displacement;
   double increment = 0.0, first_increment = 0.0;
   int easy = 0;
-  auto report = [&](const NewtonReport& r, const char* mode, double size) {
+  auto report = [&](const NewtonReport& r, const char* step, double size) {
     if (!verbose) return;
-    std::fprintf(stderr, "gamma_a %.6e, %s %.3e: %s after %d:", strain, mode, size, r.converged ? "converged" : "failed",
+    std::fprintf(stderr, "gamma_a %.6e, %s %.3e: %s after %d:", strain, step, size, r.converged ? "converged" : "failed",
                  r.iterations);
     for (std::size_t k = 0; k < r.residuals.size(); ++k)
       std::fprintf(stderr, " (%.1e, %.1e)", r.residuals[k], r.nonlocal_residuals[k]);
@@ -74,7 +74,9 @@ LoadPathResult follow_load_path(GradientDamageSolver& solver, const scene::Scene
       }
       d = -solver.platen_displacement() / H - strain;
     }
-    const double dissipated = solver.step_dissipation();
+    // Only a displacement step that may hand over to the path control needs its dissipation.
+    const bool may_switch = mode == scene::PathControl::displacement && f.control != scene::PathControl::displacement;
+    const double dissipated = may_switch ? solver.step_dissipation() : 0.0;
     solver.commit();
     strain += d;
     ++out.steps;
@@ -89,7 +91,7 @@ LoadPathResult follow_load_path(GradientDamageSolver& solver, const scene::Scene
     if (easy >= 3) step_size = std::min(1.5 * step_size, f.initial_step), easy = 0;
     // Once damage grows, the path is followed by the energy dissipated per step (it keeps growing
     // through a snap-back, the platen displacement does not) or by the neck shortening.
-    if (f.control != scene::PathControl::displacement && solver.measures().max_damage > 0.0 && dissipated > 0.0) {
+    if (may_switch && solver.measures().max_damage > 0.0 && dissipated > 0.0) {
       mode = f.control;
       increment = mode == scene::PathControl::dissipation ? dissipated : solver.neck_shortening() - shortening_before;
       first_increment = increment;
