@@ -36,6 +36,7 @@ find_package(deal.II 9.4 REQUIRED HINTS /usr/share/cmake/deal.II)
 include(${DEAL_II_TARGET_CONFIG})  # the imported targets deal.ii / deal.ii.g with their dependencies
 
 add_subdirectory(shared_material)
+add_subdirectory(io)
 add_subdirectory(scene)
 add_subdirectory(sph)
 add_subdirectory(fem_reference)

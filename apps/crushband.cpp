@@ -4,7 +4,7 @@
 #include <iostream>
 
 #include "crushband/fem/gradient_damage.hpp"
-#include "crushband/scene/gnuplot.hpp"
+#include "crushband/io/gnuplot.hpp"
 #include "crushband/scene/input.hpp"
 #include "crushband/scene/point_case.hpp"
 #include "crushband/scene/scene.hpp"
@@ -158,7 +158,7 @@ int main(int argc, char** argv) {
                 << " %: " << c.rms_distance * 1e-6 << " MPa\n";
       if (!compare_plot.empty()) {
         // Run folders name the curves.
-        auto label = [](const fs::path& csv) { return scene::plain_text(fs::absolute(csv).parent_path().filename().string()); };
+        auto label = [](const fs::path& csv) { return io::plain_text(fs::absolute(csv).parent_path().filename().string()); };
         verification::plot_curves(compare_plot, compare_a, label(compare_a), compare_b, label(compare_b));
         std::cout << "wrote " << compare_plot.string() << "\n";
       }

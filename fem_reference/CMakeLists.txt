@@ -8,5 +8,5 @@ add_library(crushband::fem_reference ALIAS fem_reference)
 target_include_directories(fem_reference PUBLIC include)
 target_include_directories(fem_reference SYSTEM PRIVATE ${DEAL_II_INCLUDE_DIRS})
 target_compile_definitions(fem_reference PRIVATE BOOST_NO_AUTO_PTR $<IF:$<CONFIG:Debug>,DEBUG,NDEBUG>)
-target_link_libraries(fem_reference PUBLIC scene shared_material
+target_link_libraries(fem_reference PUBLIC scene io shared_material
                                     PRIVATE $<IF:$<CONFIG:Debug>,${DEAL_II_TARGET_DEBUG},${DEAL_II_TARGET_RELEASE}>)

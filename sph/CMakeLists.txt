@@ -5,4 +5,4 @@ add_library(sph
   src/run.cpp)
 add_library(crushband::sph ALIAS sph)
 target_include_directories(sph PUBLIC include)
-target_link_libraries(sph PUBLIC scene shared_material Eigen3::Eigen OpenMP::OpenMP_CXX)
+target_link_libraries(sph PUBLIC scene io shared_material Eigen3::Eigen OpenMP::OpenMP_CXX)

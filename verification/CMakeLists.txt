@@ -10,4 +10,4 @@ add_library(verification
   src/study_suites.cpp)
 add_library(crushband::verification ALIAS verification)
 target_include_directories(verification PUBLIC include)
-target_link_libraries(verification PUBLIC sph fem_reference scene shared_material PRIVATE Boost::headers)
+target_link_libraries(verification PUBLIC sph fem_reference scene io shared_material PRIVATE Boost::headers)

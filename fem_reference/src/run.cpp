@@ -6,10 +6,10 @@
 #include <optional>
 
 #include "crushband/fem/gradient_damage.hpp"
-#include "crushband/scene/csv.hpp"
-#include "crushband/scene/gnuplot.hpp"
-#include "crushband/scene/interrupt.hpp"
-#include "crushband/scene/pvd.hpp"
+#include "crushband/io/csv.hpp"
+#include "crushband/io/gnuplot.hpp"
+#include "crushband/io/interrupt.hpp"
+#include "crushband/io/pvd.hpp"
 
 namespace crushband::fem {
 
@@ -114,7 +114,7 @@ RunSummary run(const scene::Scene& scene, const RunOptions& o) {
   const double final_strain = scene.loading.final_strain;
   const double output_interval = scene.sph ? scene.sph->output_interval : final_strain / 20.0;
 
-  scene::CsvWriter curve(o.out / "curve.csv",
+  io::CsvWriter curve(o.out / "curve.csv",
                          {"step", "axial_strain", "axial_force", "axial_stress", "differential_stress", "von_mises_q",
                           "bottom_force", "face_force", "max_damage", "newton_iterations", "load_step"});
   auto record = [&](long step, int iterations, double load_step) {
@@ -131,12 +131,12 @@ RunSummary run(const scene::Scene& scene, const RunOptions& o) {
     const std::string name = "solution_" + std::to_string(outputs.size()) + ".vtu";
     solver.write_vtu(o.out / name);
     outputs.emplace_back(strain, name);
-    scene::write_pvd(o.out / "solution.pvd", outputs);
+    io::write_pvd(o.out / "solution.pvd", outputs);
   };
   record(0, 0, 0.0);
   snapshot(0.0);
 
-  std::optional<scene::InterruptGuard> interrupt(std::in_place);
+  std::optional<io::InterruptGuard> interrupt(std::in_place);
   double next_output = output_interval;
   long step = 0;
   const LoadPathResult path = follow_load_path(
@@ -164,18 +164,18 @@ RunSummary run(const scene::Scene& scene, const RunOptions& o) {
   std::cerr << "\n";
   if (outputs.back().first != strain) snapshot(strain);
   {
-    scene::CsvWriter cells(o.out / "final_cells.csv", {"x", "y", "eps_acc_p", "damage", "pc", "kappa"});
+    io::CsvWriter cells(o.out / "final_cells.csv", {"x", "y", "eps_acc_p", "damage", "pc", "kappa"});
     for (const CellSample& c : solver.cell_samples()) cells.row({c.x, c.y, c.accumulated_plastic_strain, c.damage, c.pc, c.kappa});
   }
   if (o.figures) {
-    const std::string name = scene::plain_text(scene.name);
+    const std::string name = io::plain_text(scene.name);
     const auto c = o.out / "curve.csv";
-    scene::write_figure(o.out / "force_strain.png",
+    io::write_figure(o.out / "force_strain.png",
                         {{name + " (FEM): differential stress against axial strain", "axial strain γ_a [%]",
                           "stress [MPa]", "",
                           {{c, "axial_strain", "differential_stress", "q_d = σ_c − F/W", 100.0, 1e-6},
                            {c, "axial_strain", "von_mises_q", "volume-averaged von Mises q", 100.0, 1e-6}}}});
-    scene::write_particle_maps(o.out / "final_state.png", o.out / "final_cells.csv", "x", "y",
+    io::write_particle_maps(o.out / "final_state.png", o.out / "final_cells.csv", "x", "y",
                                {{"accumulated plastic strain ε^p_{acc}", "eps_acc_p"}, {"damage d", "damage"}}, 1e3,
                                "[mm]");
   }

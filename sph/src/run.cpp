@@ -10,10 +10,10 @@
 #include <iostream>
 #include <optional>
 
-#include "crushband/scene/csv.hpp"
-#include "crushband/scene/gnuplot.hpp"
-#include "crushband/scene/interrupt.hpp"
-#include "crushband/scene/particle_snapshots.hpp"
+#include "crushband/io/csv.hpp"
+#include "crushband/io/gnuplot.hpp"
+#include "crushband/io/interrupt.hpp"
+#include "crushband/io/particle_snapshots.hpp"
 #include "crushband/sph/solver.hpp"
 
 namespace crushband::sph {
@@ -36,7 +36,7 @@ class SnapshotFields {
   explicit SnapshotFields(std::size_t n) : position_(2 * n), velocity_(3 * n), stress_(6 * n), strain_(6 * n) {
     for (auto* v : {&damage_, &kappa_, &pc_, &plastic_, &density_, &nonlocal_, &kind_}) v->assign(n, 0.0);
   }
-  void write(scene::ParticleSnapshots& out, const Solver& s) {
+  void write(io::ParticleSnapshots& out, const Solver& s) {
     const Particles& p = s.particles();
     const std::size_t n = std::size_t(p.x.cols());
     for (std::size_t i = 0; i < n; ++i) {
@@ -49,8 +49,8 @@ class SnapshotFields {
       const bool domain = i < std::size_t(p.domain);
       const material::State* st = domain ? &p.state[i] : nullptr;
       for (int c = 0; c < 6; ++c) {
-        stress_[6 * i + std::size_t(c)] = p.stress[i](scene::tensor6_row[c], scene::tensor6_col[c]);
-        strain_[6 * i + std::size_t(c)] = domain ? st->strain(scene::tensor6_row[c], scene::tensor6_col[c]) : 0.0;
+        stress_[6 * i + std::size_t(c)] = p.stress[i](io::tensor6_row[c], io::tensor6_col[c]);
+        strain_[6 * i + std::size_t(c)] = domain ? st->strain(io::tensor6_row[c], io::tensor6_col[c]) : 0.0;
       }
       damage_[i] = domain ? st->damage : 0.0;
       kappa_[i] = domain ? st->kappa : 0.0;
@@ -58,8 +58,8 @@ class SnapshotFields {
       plastic_[i] = domain ? st->accumulated_plastic_strain : 0.0;
       nonlocal_[i] = domain ? p.nonlocal_strain[i] : 0.0;
     }
-    using scene::FieldType;
-    const scene::ParticleField fields[] = {
+    using io::FieldType;
+    const io::ParticleField fields[] = {
         {"velocity", FieldType::vector, velocity_}, {"stress", FieldType::tensor6, stress_},
         {"strain", FieldType::tensor6, strain_},    {"damage", FieldType::scalar, damage_},
         {"kappa", FieldType::scalar, kappa_},       {"pc", FieldType::scalar, pc_},
@@ -74,7 +74,7 @@ class SnapshotFields {
 };
 
 void write_final_particles(const std::filesystem::path& file, const Solver& s) {
-  scene::CsvWriter csv(file, {"x", "y", "eps_acc_p", "damage", "pc", "kappa"});
+  io::CsvWriter csv(file, {"x", "y", "eps_acc_p", "damage", "pc", "kappa"});
   const Particles& p = s.particles();
   for (int i = 0; i < int(p.domain); ++i)
     csv.row({p.x(0, i), p.x(1, i), p.state[i].accumulated_plastic_strain, p.state[i].damage, p.state[i].pc,
@@ -82,15 +82,15 @@ void write_final_particles(const std::filesystem::path& file, const Solver& s) {
 }
 
 void write_figures(const std::filesystem::path& dir, const std::string& run) {
-  const std::string name = scene::plain_text(run);
+  const std::string name = io::plain_text(run);
   const std::filesystem::path curve = dir / "curve.csv";
-  scene::write_figure(dir / "force_strain.png",
+  io::write_figure(dir / "force_strain.png",
                       {{name + ": differential stress against axial strain", "axial strain γ_a [%]", "stress [MPa]",
                         "E_{kin}/W_{ext}",
                         {{curve, "axial_strain", "differential_stress", "q_d = σ_c − F/W", 100.0, 1e-6},
                          {curve, "axial_strain", "von_mises_q", "particle-averaged von Mises q", 100.0, 1e-6},
                          {curve, "axial_strain", "ekin_over_wext", "E_{kin}/W_{ext}", 100.0, 1.0, true}}}});
-  scene::write_particle_maps(dir / "final_state.png", dir / "final_particles.csv", "x", "y",
+  io::write_particle_maps(dir / "final_state.png", dir / "final_particles.csv", "x", "y",
                              {{"accumulated plastic strain ε^p_{acc}", "eps_acc_p"}, {"damage d", "damage"}}, 1e3,
                              "[mm]");
 }
@@ -125,11 +125,11 @@ RunSummary run(const scene::Scene& scene, const RunOptions& o) {
               << (f < -1.0 ? "amplifies" : "flips the sign of") << " particle-scale noise in ε_eq (factor " << f
               << " on the checkerboard mode; keep l below about 0.6Δ at k_h = 1.5, or use the integral model)\n";
 
-  scene::CsvWriter curve = o.resume ? scene::CsvWriter(o.out / "curve.csv", curve_columns, double(solver.step_count()))
-                                    : scene::CsvWriter(o.out / "curve.csv", curve_columns);
-  scene::ParticleSnapshots snapshots =
-      o.resume ? scene::ParticleSnapshots(o.out / "particles.h5", solver.step_count())
-               : scene::ParticleSnapshots(o.out / "particles.h5", scene.text, o.version);
+  io::CsvWriter curve = o.resume ? io::CsvWriter(o.out / "curve.csv", curve_columns, double(solver.step_count()))
+                                    : io::CsvWriter(o.out / "curve.csv", curve_columns);
+  io::ParticleSnapshots snapshots =
+      o.resume ? io::ParticleSnapshots(o.out / "particles.h5", solver.step_count())
+               : io::ParticleSnapshots(o.out / "particles.h5", scene.text, o.version);
   SnapshotFields fields(std::size_t(p.x.cols()));
 
   const scene::SphSettings& sph = *scene.sph;
@@ -155,7 +155,7 @@ RunSummary run(const scene::Scene& scene, const RunOptions& o) {
     }
   };
 
-  std::optional<scene::InterruptGuard> interrupt(std::in_place);
+  std::optional<io::InterruptGuard> interrupt(std::in_place);
   const bool terminal = isatty(STDERR_FILENO);
   auto last_progress = clock::now();
   const long first_step = solver.step_count();

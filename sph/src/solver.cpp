@@ -3,7 +3,7 @@
 #include <cmath>
 #include <sstream>
 
-#include "crushband/scene/hdf5.hpp"
+#include "crushband/io/hdf5.hpp"
 #include "crushband/scene/input.hpp"
 #include "crushband/sph/nonlocal.hpp"
 
@@ -350,7 +350,7 @@ double Solver::gradient_checkerboard_factor() const {
 void Solver::write_checkpoint(const std::filesystem::path& file) const {
   const std::filesystem::path tmp = file.string() + ".tmp";
   {
-    scene::Hdf5File h5(tmp, scene::Hdf5File::Mode::create);
+    io::Hdf5File h5(tmp, io::Hdf5File::Mode::create);
     const std::size_t n = std::size_t(p_.x.cols()), domain = std::size_t(p_.domain);
     h5.write_attribute("/", "scene", scene_.text);
     h5.write("/position", {p_.x.data(), 2 * n}, {n, 2});
@@ -370,7 +370,7 @@ void Solver::write_checkpoint(const std::filesystem::path& file) const {
 }
 
 void Solver::read_checkpoint(const std::filesystem::path& file) {
-  scene::Hdf5File h5(file, scene::Hdf5File::Mode::read);
+  io::Hdf5File h5(file, io::Hdf5File::Mode::read);
   if (h5.read_attribute("/", "scene") != scene_.text)
     throw std::runtime_error(file.string() + ": the checkpoint was written for another scene");
   const std::size_t n = std::size_t(p_.x.cols()), domain = std::size_t(p_.domain);

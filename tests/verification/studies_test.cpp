@@ -7,7 +7,7 @@
 #include <fstream>
 #include <numbers>
 
-#include "crushband/scene/csv.hpp"
+#include "crushband/io/csv.hpp"
 #include "crushband/scene/input.hpp"
 #include "crushband/verification/studies.hpp"
 #include "crushband/verification/suites.hpp"
@@ -57,7 +57,7 @@ TEST(Studies, FirstBandStrainIsTheFirstRowReachingTheCrushedFraction) {
   const fs::path file = fs::temp_directory_path() / "crushband_studies_test" / "curve.csv";
   fs::create_directories(file.parent_path());
   {
-    scene::CsvWriter w(file, {"axial_strain", "crushed_fraction"});
+    io::CsvWriter w(file, {"axial_strain", "crushed_fraction"});
     for (int k = 0; k <= 20; ++k) w.row({1e-3 * k, k < 9 ? 0.0 : 0.004 * (k - 8)});
   }
   EXPECT_DOUBLE_EQ(first_band_strain(file), 11e-3);  // 0.004·3 = 0.012 ≥ 0.01 first at k = 11

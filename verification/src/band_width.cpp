@@ -5,7 +5,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "crushband/scene/csv.hpp"
+#include "crushband/io/csv.hpp"
 #include "crushband/scene/scene.hpp"
 #include "crushband/sph/kernel.hpp"
 
@@ -99,7 +99,7 @@ std::vector<BandSection> band_widths_of_run(const std::filesystem::path& run_dir
   const scene::Scene sc = scene::load_scene(run_dir / "scene.toml");
   const bool fem = std::filesystem::exists(run_dir / "final_cells.csv");
   if (fem ? !sc.fem : !sc.sph) throw std::runtime_error((run_dir / "scene.toml").string() + ": no section for this run");
-  const auto data = scene::read_csv(run_dir / (fem ? "final_cells.csv" : "final_particles.csv"));
+  const auto data = io::read_csv(run_dir / (fem ? "final_cells.csv" : "final_particles.csv"));
   const double spacing = fem ? sc.fem->element_size : sc.sph->spacing;
   std::vector<double> s;
   for (double y = 0.0; y <= sc.geometry.height; y += 0.25 * spacing) s.push_back(y);

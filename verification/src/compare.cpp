@@ -4,8 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "crushband/scene/csv.hpp"
-#include "crushband/scene/gnuplot.hpp"
+#include "crushband/io/csv.hpp"
+#include "crushband/io/gnuplot.hpp"
 
 namespace crushband::verification {
 
@@ -25,7 +25,7 @@ std::size_t peak(const Curve& c) {
 }  // namespace
 
 Curve read_curve(const std::filesystem::path& csv) {
-  const auto columns = scene::read_csv(csv);
+  const auto columns = io::read_csv(csv);
   for (const char* name : {"axial_strain", "differential_stress"})
     if (!columns.count(name)) throw std::runtime_error(csv.string() + ": no column '" + name + "'");
   Curve c{columns.at("axial_strain"), columns.at("differential_stress")};
@@ -58,7 +58,7 @@ CurveComparison compare_curves(const Curve& a, const Curve& b) {
 
 void plot_curves(const std::filesystem::path& png, const std::filesystem::path& a, const std::string& label_a,
                  const std::filesystem::path& b, const std::string& label_b) {
-  scene::write_figure(png, {{"differential stress against axial strain", "axial strain γ_a [%]", "q_d [MPa]", "",
+  io::write_figure(png, {{"differential stress against axial strain", "axial strain γ_a [%]", "q_d [MPa]", "",
                              {{a, "axial_strain", "differential_stress", label_a, 100.0, 1e-6},
                               {b, "axial_strain", "differential_stress", label_b, 100.0, 1e-6}}}});
 }

@@ -7,8 +7,8 @@
 #include "crushband/material/bifurcation.hpp"
 #include "crushband/material/damage.hpp"
 #include "crushband/material/root_finding.hpp"
-#include "crushband/scene/csv.hpp"
-#include "crushband/scene/gnuplot.hpp"
+#include "crushband/io/csv.hpp"
+#include "crushband/io/gnuplot.hpp"
 
 namespace crushband::verification {
 
@@ -107,7 +107,7 @@ void write_point_history(const scene::PointCase& c, const std::filesystem::path&
                                    "sig_yy", "sig_zz", "sig_xy", "p",      "q",      "pc",
                                    "d",      "kappa",  "eps_v_p", "eps_acc_p"};
   if (bifurcation) columns.insert(columns.end(), {"min_det_ratio", "beta_min_deg"});
-  scene::CsvWriter csv(out, columns);
+  io::CsvWriter csv(out, columns);
   std::vector<double> row(columns.size());
   run_point_path(c, bifurcation, [&](const PointRecord& r) {
     const auto& s = r.state;
@@ -121,8 +121,8 @@ void write_point_history(const scene::PointCase& c, const std::filesystem::path&
 }
 
 void plot_point_history(const std::filesystem::path& csv, const std::filesystem::path& png, bool bifurcation) {
-  using scene::PlotSeries;
-  std::vector<scene::Panel> panels{
+  using io::PlotSeries;
+  std::vector<io::Panel> panels{
       {"Stress path", "axial strain −ε_{yy} [%]", "stress [MPa]", "",
        {PlotSeries{csv, "eps_yy", "q", "q (von Mises)", -100, 1e-6},
         PlotSeries{csv, "eps_yy", "p", "−p", -100, -1e-6},
@@ -134,12 +134,12 @@ void plot_point_history(const std::filesystem::path& csv, const std::filesystem:
     panels.push_back({"Localisation", "axial strain −ε_{yy} [%]", "min det A / det A^e", "band angle β [deg]",
                       {PlotSeries{csv, "eps_yy", "min_det_ratio", "min det A/det A^e", -100, 1},
                        PlotSeries{csv, "eps_yy", "beta_min_deg", "β of the minimum", -100, 1, true}}});
-  scene::write_figure(png, panels);
+  io::write_figure(png, panels);
 }
 
 void write_end_state_bifurcation(const scene::PointCase& c, const std::filesystem::path& out) {
   const State end = run_point_path(c, false, [](const PointRecord&) {});
-  scene::CsvWriter csv(out, {"beta_deg", "det_ratio"});
+  io::CsvWriter csv(out, {"beta_deg", "det_ratio"});
   for (const auto& sample : material::bifurcation_scan(c.model.parameters, c.model.options, end, 361))
     csv.row({sample.beta * 180.0 / std::numbers::pi, sample.ratio});
 }

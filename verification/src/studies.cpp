@@ -8,7 +8,7 @@
 #include <sstream>
 
 #include "crushband/fem/gradient_damage.hpp"
-#include "crushband/scene/csv.hpp"
+#include "crushband/io/csv.hpp"
 #include "crushband/scene/scene.hpp"
 #include "crushband/sph/run.hpp"
 
@@ -28,13 +28,13 @@ const std::vector<std::string> summary_columns = {"wall_seconds", "peak", "strai
                                                   "size", "max_quasi_static", "stopped"};
 
 void write_summary(const CaseResult& r) {
-  scene::CsvWriter w(r.dir / "summary.csv", summary_columns);
+  io::CsvWriter w(r.dir / "summary.csv", summary_columns);
   w.row({r.wall_seconds, r.peak, r.strain_at_peak, r.final_strain, double(r.steps), double(r.size),
          r.max_quasi_static, r.stopped ? 1.0 : 0.0});
 }
 
 void read_summary(CaseResult& r) {
-  const auto t = scene::read_csv(r.dir / "summary.csv");
+  const auto t = io::read_csv(r.dir / "summary.csv");
   auto v = [&](const std::string& c) { return t.at(c).at(0); };
   r.wall_seconds = v("wall_seconds"), r.peak = v("peak"), r.strain_at_peak = v("strain_at_peak");
   r.final_strain = v("final_strain"), r.steps = long(v("steps")), r.size = long(v("size"));
@@ -107,7 +107,7 @@ CaseResult run_case(const StudyCase& c, const SuiteOptions& o) {
 }
 
 double first_band_strain(const fs::path& curve_csv, double fraction) {
-  const auto t = scene::read_csv(curve_csv);
+  const auto t = io::read_csv(curve_csv);
   const auto& strain = t.at("axial_strain");
   const auto& crushed = t.at("crushed_fraction");
   for (std::size_t k = 0; k < strain.size(); ++k)

@@ -4,8 +4,8 @@
 #include <cmath>
 #include <map>
 
-#include "crushband/scene/csv.hpp"
-#include "crushband/scene/gnuplot.hpp"
+#include "crushband/io/csv.hpp"
+#include "crushband/io/gnuplot.hpp"
 #include "crushband/scene/scene.hpp"
 #include "crushband/verification/compare.hpp"
 #include "crushband/verification/studies.hpp"
@@ -45,10 +45,10 @@ std::string width_cell(const CaseResult& r, std::size_t k) {
 
 // Force curves of several runs in one PNG.
 void plot_runs(const fs::path& png, const std::string& title, const std::vector<std::pair<CaseResult, std::string>>& runs) {
-  scene::Panel p{title, "axial strain γ_a [%]", "q_d [MPa]", "", {}};
+  io::Panel p{title, "axial strain γ_a [%]", "q_d [MPa]", "", {}};
   for (const auto& [r, label] : runs)
     p.series.push_back({r.dir / "curve.csv", "axial_strain", "differential_stress", label, 100.0, 1e-6});
-  scene::write_figure(png, {p});
+  io::write_figure(png, {p});
 }
 
 }  // namespace
@@ -58,7 +58,7 @@ SuiteReport compare_suite(const SuiteOptions& o) {
   SuiteReport r;
   const CaseResult sph = run_case(bentheim_sph, o), fem = run_case(bentheim_fem, o);
   const CurveComparison c = compare_curves(read_curve(sph.dir / "curve.csv"), read_curve(fem.dir / "curve.csv"));
-  scene::CsvWriter t(dir / "compare.csv", {"solver", "run", "wall_s", "size", "peak_MPa", "strain_at_peak_pct",
+  io::CsvWriter t(dir / "compare.csv", {"solver", "run", "wall_s", "size", "peak_MPa", "strain_at_peak_pct",
                                            "final_strain_pct", "fwhm_x-6_mm", "fwhm_x0_mm", "fwhm_x+6_mm", "mean_fwhm_mm"});
   for (const CaseResult* x : {&sph, &fem})
     t.row({x->study.fem ? "FEM" : "SPH", x->dir.string(), number(x->wall_seconds, 4), std::to_string(x->size),
@@ -94,7 +94,7 @@ SuiteReport bentheim_study(const SuiteOptions& o, const std::string& name, const
                            const std::string& column, const std::vector<StudyRow>& rows) {
   const fs::path dir = o.out / name;
   SuiteReport r;
-  scene::CsvWriter t(dir / (name + ".csv"),
+  io::CsvWriter t(dir / (name + ".csv"),
                      {column, "particles", "paper_particles", "fwhm_x-6_mm", "fwhm_x0_mm", "fwhm_x+6_mm", "mean_fwhm_mm",
                       "paper_fwhm_mm", "peak_MPa", "strain_at_peak_pct", "final_strain_pct", "max_ekin_over_wext",
                       "wall_s", "run", "settings"});
@@ -116,11 +116,11 @@ SuiteReport bentheim_study(const SuiteOptions& o, const std::string& name, const
   r.files = {dir / (name + ".csv")};
   if (o.figures) {
     const fs::path csv = dir / (name + ".csv");
-    scene::Panel widths{"band width (mean Gaussian FWHM of ε^p_{acc} at x = −6, 0, +6 mm)", scene::plain_text(column), "FWHM [mm]", "",
+    io::Panel widths{"band width (mean Gaussian FWHM of ε^p_{acc} at x = −6, 0, +6 mm)", io::plain_text(column), "FWHM [mm]", "",
                         {{csv, column, "mean_fwhm_mm", "crushband SPH", 1.0, 1.0, false, "", 0.0, true},
                          {csv, column, "paper_fwhm_mm", "paper", 1.0, 1.0, false, "", 0.0, true}}};
-    scene::write_figure(dir / (name + ".png"), {widths});
-    plot_runs(dir / (name + "_curves.png"), "differential stress, " + scene::plain_text(name) + " study", runs);
+    io::write_figure(dir / (name + ".png"), {widths});
+    plot_runs(dir / (name + "_curves.png"), "differential stress, " + io::plain_text(name) + " study", runs);
     r.files.insert(r.files.end(), {dir / (name + ".png"), dir / (name + "_curves.png")});
   }
   return r;
@@ -188,11 +188,11 @@ SuiteReport readings_suite(const SuiteOptions& o) {
   const std::map<std::string, double> paper_first_band = {{"2p5", 1.09e-2}, {"4p0", 0.95e-2}};
   const double paper_angle_2p5 = 35.0, paper_neck_width_mm = 0.60;
 
-  scene::CsvWriter runs(dir / "readings_runs.csv",
+  io::CsvWriter runs(dir / "readings_runs.csv",
                         {"reading", "scene", "confining_MPa", "first_band_strain_pct", "paper_first_band_pct", "mode",
                          "paper_mode", "match", "band_angle_deg", "concentration", "crushed_fraction", "peak_MPa",
                          "mean_fwhm_mm", "map"});
-  scene::CsvWriter score(dir / "readings_score.csv",
+  io::CsvWriter score(dir / "readings_score.csv",
                          {"reading", "modes_matched_of_7", "onset_error_2p5_pct", "onset_error_4p0_pct",
                           "angle_2p5_deg", "angle_error_2p5_deg", "bentheim_neck_band", "bentheim_fwhm_mm",
                           "bentheim_fwhm_over_paper", "bentheim_peak_MPa", "score"});
@@ -205,7 +205,7 @@ SuiteReport readings_suite(const SuiteOptions& o) {
     for (std::size_t k = 0; k < scenes.size(); ++k) {
       const CaseResult c =
           run_case({"tuffeau_" + scenes[k] + "_" + reading.name, "tuffeau_" + scenes[k] + ".toml", reading.set}, o);
-      const auto particles = scene::read_csv(c.dir / "final_particles.csv");
+      const auto particles = io::read_csv(c.dir / "final_particles.csv");
       const double spacing = scene::load_scene(c.dir / "scene.toml").sph->spacing;
       const BandPattern b = band_pattern(particles.at("x"), particles.at("y"), particles.at("damage"), spacing);
       const double first = first_band_strain(c.dir / "curve.csv");
@@ -223,7 +223,7 @@ SuiteReport readings_suite(const SuiteOptions& o) {
                 number(c.peak * 1e-6, 4), mean_width_cell(c), (c.dir / "final_state.png").string()});
     }
     const CaseResult c = run_case({"bentheim_notched_" + reading.name, "bentheim_notched.toml", reading.set}, o);
-    const auto particles = scene::read_csv(c.dir / "final_particles.csv");
+    const auto particles = io::read_csv(c.dir / "final_particles.csv");
     const scene::Scene s = scene::load_scene(c.dir / "scene.toml");
     const BandPattern b = band_pattern(particles.at("x"), particles.at("y"), particles.at("damage"), s.sph->spacing);
     const bool neck = b.mode == "horizontal compaction band" && std::abs(b.offset - 0.5 * s.geometry.height) < 2.0e-3;
@@ -272,7 +272,7 @@ SuiteReport tradeoff_suite(const SuiteOptions& options) {
       {2, "h_e 2 mm", {"tradeoff_fem2.0", "bentheim_notched.toml", {"fem.element_size=2.0e-3"}, true}},
       {2, "h_e 1 mm", {"tradeoff_fem1.0", "bentheim_notched.toml", {"fem.element_size=1.0e-3"}, true}},
       {2, "h_e 0.5 mm (reference)", bentheim_fem}};
-  scene::CsvWriter t(dir / "tradeoff.csv", {"family", "solver", "setting", "wall_s", "size", "steps", "peak_MPa",
+  io::CsvWriter t(dir / "tradeoff.csv", {"family", "solver", "setting", "wall_s", "size", "steps", "peak_MPa",
                                             "strain_at_peak_pct", "peak_error", "curve_rms_MPa", "curve_rms_over_peak",
                                             "final_strain_pct", "run"});
   for (const auto* settings : {&sph_settings, &fem_settings}) {
@@ -299,9 +299,9 @@ SuiteReport tradeoff_suite(const SuiteOptions& options) {
   if (o.figures) {
     const fs::path csv = dir / "tradeoff.csv";
     auto series = [&](int family, const std::string& y, const std::string& title) {
-      return scene::rows_where({csv, "wall_s", y, title}, "family", family);
+      return io::rows_where({csv, "wall_s", y, title}, "family", family);
     };
-    scene::Panel p{"speed against accuracy, Bentheim notched (errors against each solver's finest run)", "wall time [s]",
+    io::Panel p{"speed against accuracy, Bentheim notched (errors against each solver's finest run)", "wall time [s]",
                    "relative error", "",
                    {series(0, "peak_error", "SPH time scaling: |peak error|"),
                     series(0, "curve_rms_over_peak", "SPH time scaling: curve RMS / peak"),
@@ -310,7 +310,7 @@ SuiteReport tradeoff_suite(const SuiteOptions& options) {
                     series(2, "peak_error", "FEM element size: |peak error|"),
                     series(2, "curve_rms_over_peak", "FEM element size: curve RMS / peak")}};
     p.log_x = p.log_y = true;
-    scene::write_figure(dir / "tradeoff.png", {p});
+    io::write_figure(dir / "tradeoff.png", {p});
     r.files.push_back(dir / "tradeoff.png");
   }
   return r;

@@ -8,8 +8,8 @@
 #include <random>
 #include <sstream>
 
-#include "crushband/scene/csv.hpp"
-#include "crushband/scene/gnuplot.hpp"
+#include "crushband/io/csv.hpp"
+#include "crushband/io/gnuplot.hpp"
 #include "crushband/scene/scene.hpp"
 #include "crushband/verification/band_width.hpp"
 #include "crushband/verification/kernel_moments.hpp"
@@ -46,7 +46,7 @@ SuiteReport kernel_suite(const SuiteOptions& o) {
   const fs::path dir = o.out / "kernel";
   SuiteReport r;
   {
-    scene::CsvWriter t(dir / "continuous_moments.csv", {"dim", "moment", "quadrature", "exact", "difference"});
+    io::CsvWriter t(dir / "continuous_moments.csv", {"dim", "moment", "quadrature", "exact", "difference"});
     for (int dim : {2, 3}) {
       const ContinuousMoments m = continuous_moments(dim);
       const std::vector<std::tuple<std::string, double, double>> rows = {
@@ -66,12 +66,12 @@ SuiteReport kernel_suite(const SuiteOptions& o) {
   }
   const std::vector<std::string> columns = {"dim", "kh", "sum_minus_one", "second_over_A2_minus_one", "gradient_sum",
                                             "checkerboard_eigenvalue"};
-  auto row = [](scene::CsvWriter& t, const LatticeMoments& m) {
+  auto row = [](io::CsvWriter& t, const LatticeMoments& m) {
     t.row({double(m.dim), m.kh, m.sum - 1.0, m.second / exact_second_moment(m.dim) - 1.0, m.gradient_sum,
            m.checkerboard_eigenvalue});
   };
   {
-    scene::CsvWriter t(dir / "lattice_moments.csv", columns);
+    io::CsvWriter t(dir / "lattice_moments.csv", columns);
     for (int dim : {2, 3})
       for (double kh : {1.2, 1.3, 1.5, 2.0, 2.5}) {
         const LatticeMoments m = lattice_moments(dim, kh);
@@ -84,7 +84,7 @@ SuiteReport kernel_suite(const SuiteOptions& o) {
       }
   }
   {
-    scene::CsvWriter t(dir / "lattice_sweep.csv", columns);
+    io::CsvWriter t(dir / "lattice_sweep.csv", columns);
     for (int dim : {2, 3})
       for (double kh = 1.0; kh <= 3.0 + 1e-9; kh += 0.02) row(t, lattice_moments(dim, kh));
   }
@@ -92,14 +92,14 @@ SuiteReport kernel_suite(const SuiteOptions& o) {
   if (o.figures) {
     const fs::path sweep = dir / "lattice_sweep.csv";
     auto series = [&](const std::string& y, int dim, const std::string& title) {
-      return scene::rows_where({sweep, "kh", y, title}, "dim", dim, false);
+      return io::rows_where({sweep, "kh", y, title}, "dim", dim, false);
     };
-    scene::Panel sums{"lattice sums against k_h = h/Δ (Wendland C2)", "k_h", "|deviation|", "",
+    io::Panel sums{"lattice sums against k_h = h/Δ (Wendland C2)", "k_h", "|deviation|", "",
                       {series("sum_minus_one", 2, "2D |Σ W V − 1|"), series("sum_minus_one", 3, "3D |Σ W V − 1|"),
                        series("second_over_A2_minus_one", 2, "2D |A2_h/A2 − 1|"),
                        series("second_over_A2_minus_one", 3, "3D |A2_h/A2 − 1|")}};
     sums.log_y = true;
-    scene::write_figure(dir / "lattice_moments.png", {sums});
+    io::write_figure(dir / "lattice_moments.png", {sums});
     r.files.push_back(dir / "lattice_moments.png");
   }
   return r;
@@ -108,7 +108,7 @@ SuiteReport kernel_suite(const SuiteOptions& o) {
 SuiteReport laplacian_suite(const SuiteOptions& o) {
   const fs::path dir = o.out / "laplacian";
   SuiteReport r;
-  scene::CsvWriter t(dir / "laplacian.csv",
+  io::CsvWriter t(dir / "laplacian.csv",
                      {"series", "field", "cells", "delta", "h", "kh", "disorder", "l2_error", "max_error", "l2_order"});
   struct Series {
     int id;
@@ -166,18 +166,18 @@ SuiteReport laplacian_suite(const SuiteOptions& o) {
   if (o.figures) {
     const fs::path csv = dir / "laplacian.csv";
     auto series = [&](int id, const std::string& x, const std::string& title) {
-      return scene::rows_where({csv, x, "l2_error", title}, "series", id);
+      return io::rows_where({csv, x, "l2_error", title}, "series", id);
     };
-    scene::Panel lattice{"Morris Laplacian, refinement at fixed k_h = 1.5", "Δ", "relative L2 error", "",
+    io::Panel lattice{"Morris Laplacian, refinement at fixed k_h = 1.5", "Δ", "relative L2 error", "",
                          {series(1, "delta", "sine, lattice"), series(2, "delta", "quadratic, lattice"),
                           series(6, "delta", "sine, 5 % disorder"), series(7, "delta", "sine, 20 % disorder"),
                           series(8, "delta", "quadratic, free-surface row")}};
     lattice.log_x = lattice.log_y = true;
-    scene::Panel fixed{"sine, refinement at fixed h: the error falls to the continuum floor O(h²)", "k_h = h/Δ",
+    io::Panel fixed{"sine, refinement at fixed h: the error falls to the continuum floor O(h²)", "k_h = h/Δ",
                        "relative L2 error", "",
                        {series(3, "kh", "h = 0.16"), series(4, "kh", "h = 0.08"), series(5, "kh", "h = 0.04")}};
     fixed.log_x = fixed.log_y = true;
-    scene::write_figure(dir / "laplacian.png", {lattice, fixed});
+    io::write_figure(dir / "laplacian.png", {lattice, fixed});
     r.files.push_back(dir / "laplacian.png");
   }
   return r;
@@ -188,7 +188,7 @@ SuiteReport stability_suite(const SuiteOptions& o) {
   SuiteReport r;
   const std::vector<double> ratios = {0.25, 0.5, 0.59, 0.75, 0.83, 1.0, 1.5, 2.0, 2.5, 3.0};
   {
-    scene::CsvWriter t(dir / "gradient_checkerboard.csv", {"l_over_delta", "interior_factor", "edge_factor"});
+    io::CsvWriter t(dir / "gradient_checkerboard.csv", {"l_over_delta", "interior_factor", "edge_factor"});
     std::string line;
     for (const CheckerboardFactor& f : checkerboard_factors(1.5, ratios)) {
       t.row({f.l_over_delta, f.interior, f.edge});
@@ -203,7 +203,7 @@ SuiteReport stability_suite(const SuiteOptions& o) {
   }
   const scene::Scene base = scene::load_scene(o.cases / "bentheim_notched.toml", o.overrides);
   {
-    scene::CsvWriter t(dir / "gradient_noise_in_run.csv",
+    io::CsvWriter t(dir / "gradient_noise_in_run.csv",
                        {"l_over_delta", "roughness_ratio", "predicted_factor", "solver_factor"});
     for (double l : {0.5, 1.0, 3.0}) {
       std::vector<std::string> set = o.overrides;
@@ -218,7 +218,7 @@ SuiteReport stability_suite(const SuiteOptions& o) {
     }
   }
   {
-    scene::CsvWriter t(dir / "courant.csv", {"C0", "stable", "steps", "max_speed_over_wave_speed"});
+    io::CsvWriter t(dir / "courant.csv", {"C0", "stable", "steps", "max_speed_over_wave_speed"});
     const long steps = 3000;
     double stable = 0.0, unstable = 0.0;
     std::string first_diagnostic;
@@ -249,10 +249,10 @@ SuiteReport stability_suite(const SuiteOptions& o) {
   r.files = {dir / "gradient_checkerboard.csv", dir / "gradient_noise_in_run.csv", dir / "courant.csv"};
   if (o.figures) {
     const fs::path csv = dir / "gradient_checkerboard.csv";
-    scene::Panel p{"explicit gradient form on the particle-scale mode (k_h = 1.5)", "l/Δ", "factor on the checkerboard mode", "",
+    io::Panel p{"explicit gradient form on the particle-scale mode (k_h = 1.5)", "l/Δ", "factor on the checkerboard mode", "",
                    {{csv, "l_over_delta", "interior_factor", "interior", 1.0, 1.0, false, "", 0.0, true},
                     {csv, "l_over_delta", "edge_factor", "free-surface row (most negative)", 1.0, 1.0, false, "", 0.0, true}}};
-    scene::write_figure(dir / "gradient_checkerboard.png", {p});
+    io::write_figure(dir / "gradient_checkerboard.png", {p});
     r.files.push_back(dir / "gradient_checkerboard.png");
   }
   return r;
@@ -261,7 +261,7 @@ SuiteReport stability_suite(const SuiteOptions& o) {
 SuiteReport bandwidth_suite(const SuiteOptions& o) {
   const fs::path dir = o.out / "bandwidth";
   SuiteReport r;
-  scene::CsvWriter t(dir / "synthetic_profiles.csv", {"sigma_mm", "noise", "baseline", "fwhm_true_mm", "fwhm_fit_mm",
+  io::CsvWriter t(dir / "synthetic_profiles.csv", {"sigma_mm", "noise", "baseline", "fwhm_true_mm", "fwhm_fit_mm",
                                                       "relative_error", "fwhm_fit_baseline_mm", "relative_error_baseline"});
   std::mt19937_64 random(20261214);
   std::normal_distribution<double> normal(0.0, 1.0);
@@ -298,13 +298,13 @@ SuiteReport bandwidth_suite(const SuiteOptions& o) {
   if (o.figures) {
     const fs::path csv = dir / "synthetic_profiles.csv";
     auto series = [&](const std::string& y, double baseline, const std::string& title) {
-      return scene::rows_where({csv, "fwhm_true_mm", y, title}, "baseline", baseline);
+      return io::rows_where({csv, "fwhm_true_mm", y, title}, "baseline", baseline);
     };
-    scene::Panel p{"band width fit on synthetic Gaussian profiles (all noise levels)", "true FWHM [mm]",
+    io::Panel p{"band width fit on synthetic Gaussian profiles (all noise levels)", "true FWHM [mm]",
                    "fitted FWHM [mm]", "",
                    {series("fwhm_fit_mm", 0.0, "no baseline, plain fit"), series("fwhm_fit_mm", 0.2, "baseline 20 %, plain fit"),
                     series("fwhm_fit_baseline_mm", 0.2, "baseline 20 %, fit with baseline")}};
-    scene::write_figure(dir / "synthetic_profiles.png", {p});
+    io::write_figure(dir / "synthetic_profiles.png", {p});
     r.files.push_back(dir / "synthetic_profiles.png");
   }
   return r;

@@ -1,4 +1,4 @@
-#include "crushband/scene/gnuplot.hpp"
+#include "crushband/io/gnuplot.hpp"
 
 #include <algorithm>
 #include <cstdlib>
@@ -6,7 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 
-namespace crushband::scene {
+namespace crushband::io {
 
 namespace {
 int column_index(const std::filesystem::path& csv, const std::string& name) {
@@ -98,4 +98,4 @@ void write_particle_maps(const std::filesystem::path& png, const std::filesystem
   run_gnuplot(script);
 }
 
-}  // namespace crushband::scene
+}  // namespace crushband::io

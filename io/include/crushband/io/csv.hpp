@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-namespace crushband::scene {
+namespace crushband::io {
 
 class CsvWriter {
  public:
@@ -36,4 +36,4 @@ class CsvWriter {
 // The numeric columns of a CSV file with a header, by name.
 std::map<std::string, std::vector<double>> read_csv(const std::filesystem::path& file);
 
-}  // namespace crushband::scene
+}  // namespace crushband::io

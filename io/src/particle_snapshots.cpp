@@ -1,10 +1,10 @@
-#include "crushband/scene/particle_snapshots.hpp"
+#include "crushband/io/particle_snapshots.hpp"
 
 #include <cstdio>
 #include <fstream>
 #include <stdexcept>
 
-namespace crushband::scene {
+namespace crushband::io {
 
 namespace {
 std::size_t components(FieldType t) { return t == FieldType::scalar ? 1 : t == FieldType::vector ? 3 : 6; }
@@ -105,4 +105,4 @@ void ParticleSnapshots::write_xdmf() const {
   std::filesystem::rename(tmp, xdmf_);
 }
 
-}  // namespace crushband::scene
+}  // namespace crushband::io

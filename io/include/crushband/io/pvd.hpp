@@ -5,8 +5,8 @@
 #include <utility>
 #include <vector>
 
-namespace crushband::scene {
+namespace crushband::io {
 
 void write_pvd(const std::filesystem::path& file, const std::vector<std::pair<double, std::string>>& entries);
 
-}  // namespace crushband::scene
+}  // namespace crushband::io

@@ -7,9 +7,9 @@
 #include <string>
 #include <vector>
 
-#include "crushband/scene/hdf5.hpp"
+#include "crushband/io/hdf5.hpp"
 
-namespace crushband::scene {
+namespace crushband::io {
 
 enum class FieldType { scalar, vector, tensor6 };  // 1, 3 and 6 values per particle
 
@@ -46,4 +46,4 @@ class ParticleSnapshots {
 constexpr int tensor6_row[6] = {0, 0, 0, 1, 1, 2};
 constexpr int tensor6_col[6] = {0, 1, 2, 1, 2, 2};
 
-}  // namespace crushband::scene
+}  // namespace crushband::io

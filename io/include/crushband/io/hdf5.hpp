@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-namespace crushband::scene {
+namespace crushband::io {
 
 class Hdf5File {
  public:
@@ -35,4 +35,4 @@ class Hdf5File {
   std::filesystem::path file_;
 };
 
-}  // namespace crushband::scene
+}  // namespace crushband::io

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-namespace crushband::scene {
+namespace crushband::io {
 
 struct PlotSeries {
   std::filesystem::path csv;
@@ -35,9 +35,9 @@ struct Panel {
 void write_figure(const std::filesystem::path& png, const std::vector<Panel>& panels, int width = 900,
                   int height_per_panel = 420);
 
-}  // namespace crushband::scene
+}  // namespace crushband::io
 
-namespace crushband::scene {
+namespace crushband::io {
 
 // A run or file name as a title: '_' would be a subscript in gnuplot's enhanced text.
 std::string plain_text(std::string name);
@@ -52,4 +52,4 @@ void write_particle_maps(const std::filesystem::path& png, const std::filesystem
                          const std::string& y, const std::vector<MapPanel>& maps, double length_scale,
                          const std::string& length_label, int width = 1200, int height = 900);
 
-}  // namespace crushband::scene
+}  // namespace crushband::io

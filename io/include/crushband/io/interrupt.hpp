@@ -1,7 +1,7 @@
 #pragma once
 // Ctrl-C for long runs: while a guard lives, SIGINT only sets a flag that the run polls at the
 // end of a step, so it can write its state before stopping. Shared by the SPH and FEM runs.
-namespace crushband::scene {
+namespace crushband::io {
 
 class InterruptGuard {
  public:
@@ -15,4 +15,4 @@ class InterruptGuard {
   void (*previous_)(int);
 };
 
-}  // namespace crushband::scene
+}  // namespace crushband::io

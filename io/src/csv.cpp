@@ -1,4 +1,4 @@
-#include "crushband/scene/csv.hpp"
+#include "crushband/io/csv.hpp"
 
 #include <cerrno>
 #include <cstring>
@@ -6,7 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 
-namespace crushband::scene {
+namespace crushband::io {
 
 CsvWriter::CsvWriter(const std::filesystem::path& file, std::vector<std::string> columns)
     : columns_(columns.size()), file_(file) {
@@ -85,4 +85,4 @@ std::map<std::string, std::vector<double>> read_csv(const std::filesystem::path&
   return columns;
 }
 
-}  // namespace crushband::scene
+}  // namespace crushband::io

@@ -1,10 +1,10 @@
-#include "crushband/scene/hdf5.hpp"
+#include "crushband/io/hdf5.hpp"
 
 #include <hdf5.h>
 
 #include <stdexcept>
 
-namespace crushband::scene {
+namespace crushband::io {
 
 namespace {
 [[noreturn]] void fail(const std::filesystem::path& file, const std::string& what) {
@@ -121,4 +121,4 @@ void Hdf5File::remove(const std::string& path) {
 
 void Hdf5File::flush() { H5Fflush(hid_t(id_), H5F_SCOPE_GLOBAL); }
 
-}  // namespace crushband::scene
+}  // namespace crushband::io

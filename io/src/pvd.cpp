@@ -1,9 +1,9 @@
-#include "crushband/scene/pvd.hpp"
+#include "crushband/io/pvd.hpp"
 
 #include <fstream>
 #include <stdexcept>
 
-namespace crushband::scene {
+namespace crushband::io {
 
 void write_pvd(const std::filesystem::path& file, const std::vector<std::pair<double, std::string>>& entries) {
   std::ofstream out(file);
@@ -13,4 +13,4 @@ void write_pvd(const std::filesystem::path& file, const std::vector<std::pair<do
   if (!out) throw std::runtime_error(file.string() + ": cannot write");
 }
 
-}  // namespace crushband::scene
+}  // namespace crushband::io

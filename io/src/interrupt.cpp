@@ -1,8 +1,8 @@
-#include "crushband/scene/interrupt.hpp"
+#include "crushband/io/interrupt.hpp"
 
 #include <csignal>
 
-namespace crushband::scene {
+namespace crushband::io {
 
 namespace {
 volatile std::sig_atomic_t interrupt_requested = 0;
@@ -18,4 +18,4 @@ InterruptGuard::~InterruptGuard() { std::signal(SIGINT, previous_); }
 
 bool InterruptGuard::requested() const { return interrupt_requested != 0; }
 
-}  // namespace crushband::scene
+}  // namespace crushband::io

@@ -1,0 +1,11 @@
+add_library(io
+  src/csv.cpp
+  src/gnuplot.cpp
+  src/hdf5.cpp
+  src/interrupt.cpp
+  src/particle_snapshots.cpp
+  src/pvd.cpp)
+add_library(crushband::io ALIAS io)
+target_include_directories(io PUBLIC include)
+# HDF5 stays private: only io/ knows file formats. Its headers include mpi.h.
+target_link_libraries(io PRIVATE HDF5::HDF5 MPI::MPI_C)
