@@ -5,17 +5,23 @@
 namespace crushband::io {
 
 namespace {
-volatile std::sig_atomic_t interrupt_requested = 0;
-extern "C" void crushband_request_interrupt(int) { interrupt_requested = 1; }
+volatile std::sig_atomic_t stop_signal = 0;
+extern "C" void crushband_request_stop(int signal_number) { stop_signal = signal_number; }
 }  // namespace
 
 InterruptGuard::InterruptGuard() {
-  interrupt_requested = 0;
-  previous_ = std::signal(SIGINT, crushband_request_interrupt);
+  stop_signal = 0;
+  previous_interrupt_ = std::signal(SIGINT, crushband_request_stop);
+  previous_terminate_ = std::signal(SIGTERM, crushband_request_stop);
 }
 
-InterruptGuard::~InterruptGuard() { std::signal(SIGINT, previous_); }
+InterruptGuard::~InterruptGuard() {
+  std::signal(SIGINT, previous_interrupt_);
+  std::signal(SIGTERM, previous_terminate_);
+}
 
-bool InterruptGuard::requested() const { return interrupt_requested != 0; }
+bool InterruptGuard::requested() const { return stop_signal != 0; }
+
+int InterruptGuard::signal_number() const { return int(stop_signal); }
 
 }  // namespace crushband::io
