@@ -1,9 +1,14 @@
 // crushband: command-line entry points. Each subcommand parses its options and calls a library.
 #include <CLI/CLI.hpp>
+#include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 
 #include "crushband/fem/gradient_damage.hpp"
+#include "crushband/io/errors.hpp"
+#include "crushband/io/interrupt.hpp"
+#include "crushband/io/run_folder.hpp"
 #include "crushband/io/gnuplot.hpp"
 #include "crushband/scene/input.hpp"
 #include "crushband/scene/point_case.hpp"
@@ -17,6 +22,28 @@
 
 namespace fs = std::filesystem;
 using namespace crushband;
+
+namespace {
+
+// A number option checked like a scene key: finite, inside `range`, and said in the same words.
+CLI::Validator in(const scene::Range& range) {
+  return CLI::Validator(
+      [range](std::string& text) -> std::string {
+        char* end = nullptr;
+        const double v = std::strtod(text.c_str(), &end);
+        if (text.empty() || *end != '\0') return "'" + text + "' is not a number";
+        return range.contains(v) ? "" : text + " must be in " + range.str();
+      },
+      range.str(), "");
+}
+
+const scene::Range at_least_one{1.0, INFINITY, false, true};
+
+// --out "" would name no folder; without this check it fell back to the default one.
+const CLI::Validator a_folder(
+    [](std::string& text) -> std::string { return text.empty() ? "an empty path names no folder" : ""; }, "FOLDER", "");
+
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"crushband: compaction bands in porous rock (SPH and FEM with nonlocal damage)"};
@@ -41,10 +68,13 @@ int main(int argc, char** argv) {
   bool run_no_figures = false;
   auto* run = app.add_subcommand("run", "Run the SPH solver on a scene; writes curve.csv, particles.h5/.xdmf, figures");
   run->add_option("SCENE", run_file, "scene file (TOML)");
-  run->add_option("--out", run_out, "output directory (default out/<scene name>)");
-  run->add_option("--resume", run_resume, "continue the interrupted run in this directory");
-  run->add_option("--steps", run_steps, "stop after this many steps (a short check of a scene)")->check(CLI::PositiveNumber);
+  run->add_option("--out", run_out, "output directory (default out/<scene name>)")->check(a_folder);
+  run->add_option("--resume", run_resume, "continue the interrupted run in this directory")->check(a_folder);
+  run->add_option("--steps", run_steps, "stop after this many steps (a short check of a scene)")->check(in(at_least_one));
   run->add_flag("--no-figures", run_no_figures, "skip the gnuplot figures");
+  bool run_overwrite = false;
+  run->add_flag("--overwrite", run_overwrite, "replace the run that the output directory holds (its files are deleted first)")
+      ->excludes("--resume");
   std::vector<std::string> overrides;
   const std::string set_help = "override a scene value, KEY=VALUE with a dotted key and a TOML value (repeatable)";
   run->add_option("--set", overrides, set_help)->excludes("--resume");
@@ -53,7 +83,7 @@ int main(int argc, char** argv) {
   long bench_steps = 500;
   auto* bench = app.add_subcommand("bench", "SPH particle-steps per second on 1 and 2 threads");
   bench->add_option("SCENE", bench_file, "scene file (TOML)")->required();
-  bench->add_option("--steps", bench_steps, "timed steps per thread count")->check(CLI::PositiveNumber);
+  bench->add_option("--steps", bench_steps, "timed steps per thread count")->check(in(at_least_one));
   bench->add_option("--set", overrides, set_help);
 
   fs::path fem_file, fem_out;
@@ -61,8 +91,8 @@ int main(int argc, char** argv) {
   int fem_threads = 0;
   auto* fem = app.add_subcommand("fem", "Run the deal.II gradient-damage reference on a scene's [fem] section");
   fem->add_option("SCENE", fem_file, "scene file (TOML)")->required();
-  fem->add_option("--out", fem_out, "output directory (default out/<scene name>_fem)");
-  fem->add_option("--threads", fem_threads, "assembly threads (default: all)");
+  fem->add_option("--out", fem_out, "output directory (default out/<scene name>_fem)")->check(a_folder);
+  fem->add_option("--threads", fem_threads, "assembly threads (default 0: all)")->check(in(scene::Range::non_negative()));
   fem->add_flag("--no-figures", fem_no_figures, "skip the gnuplot figures");
   fem->add_option("--set", overrides, set_help);
   bool fem_verbose = false;
@@ -72,7 +102,7 @@ int main(int argc, char** argv) {
   std::vector<double> band_x = {-6e-3, 0.0, 6e-3};
   auto* band = app.add_subcommand("bandwidth", "Gaussian FWHM of eps_acc^p across the band at the end of an SPH run");
   band->add_option("DIR", band_dir, "output directory of crushband run")->required();
-  band->add_option("--x", band_x, "x of the vertical sections [m] (default -6e-3 0 6e-3)");
+  band->add_option("--x", band_x, "x of the vertical sections [m] (default -6e-3 0 6e-3)")->check(in({}));
 
   fs::path compare_a, compare_b, compare_plot;
   auto* compare = app.add_subcommand("compare", "Peak, strain at peak and RMS distance of two curve.csv files (SPH or FEM)");
@@ -91,13 +121,18 @@ int main(int argc, char** argv) {
   verify->add_option("--cases", verify_options.cases, "directory of the shipped scenes (default cases)");
   verify->add_option("--runs", verify_options.runs, "solver runs of the studies, reused when unchanged (default out/runs)");
   verify->add_option("--final-strain", verify_final_strain, "shorter platen travel gamma_a for the studies' runs")
-      ->check(CLI::PositiveNumber);
+      ->check(in({0.0, 0.5, true, false}));
   verify->add_option("--speed-scale", verify_speed_scale, "coarser SPH time scaling for the studies' runs")
-      ->check(CLI::PositiveNumber);
+      ->check(in(at_least_one));
   verify->add_option("--set", verify_options.overrides, set_help + ", for every scene of the study");
   verify->add_flag("--no-figures", verify_no_figures, "skip the figures of the solver runs");
 
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    // --help and --version exit 0; a bad command line is an input error like a bad scene.
+    return app.exit(e) == 0 ? 0 : 2;
+  }
   try {
     if (*run) {
       if (run_file.empty() == run_resume.empty()) throw scene::InputError("run: give either SCENE or --resume DIR");
@@ -108,8 +143,8 @@ int main(int argc, char** argv) {
                            : !s.output.directory.empty() ? s.output.directory
                                                      : fs::path("out") / s.name;
       const bool figures = s.output.figures && !run_no_figures;
-      const auto r = sph::run(s, {out, resume, run_steps, figures, CRUSHBAND_VERSION});
-      std::cout << (r.interrupted ? "interrupted" : "finished") << ": " << s.name << ", " << r.domain_particles
+      const auto r = sph::run(s, {out, resume, run_steps, figures, CRUSHBAND_VERSION, run_overwrite});
+      std::cout << (r.interrupted ? "interrupted" : r.reached_end ? "finished" : "stopped after --steps") << ": " << s.name << ", " << r.domain_particles
                 << " specimen + " << r.particles - r.domain_particles << " platen particles, " << r.steps
                 << " steps to gamma_a = " << 100.0 * r.final_strain << " %, " << r.wall_seconds << " s\n"
                 << "peak q_d = " << r.peak_differential_stress * 1e-6 << " MPa at gamma_a = " << 100.0 * r.strain_at_peak
@@ -118,7 +153,7 @@ int main(int argc, char** argv) {
                 << (figures ? ", force_strain.png, final_state.png" : "") << "}\n";
       if (r.interrupted) {
         std::cout << "continue with: crushband run --resume " << out.string() << "\n";
-        return 130;
+        return io::exit_code_of_signal(r.stop_signal);
       }
     } else if (*fem) {
       const auto s = scene::load_scene(fem_file, overrides);
@@ -203,6 +238,15 @@ int main(int argc, char** argv) {
   } catch (const scene::InputError& e) {
     std::cerr << "crushband: input error: " << e.what() << "\n";
     return 2;
+  } catch (const io::FormatError& e) {
+    std::cerr << "crushband: bad file: " << e.what() << "\n";
+    return 2;
+  } catch (const io::FolderError& e) {
+    std::cerr << "crushband: output folder: " << e.what() << "\n";
+    return 2;
+  } catch (const io::WriteError& e) {
+    std::cerr << "crushband: write failed: " << e.what() << " (what was written before is kept)\n";
+    return 1;
   } catch (const sph::Instability& e) {
     std::cerr << "crushband: unstable run stopped: " << e.what() << " (the outputs keep every row and snapshot written)\n";
     return 4;

@@ -4,8 +4,11 @@ add_library(io
   src/hdf5.cpp
   src/interrupt.cpp
   src/particle_snapshots.cpp
-  src/pvd.cpp)
+  src/pvd.cpp
+  src/run_folder.cpp
+  src/run_summary.cpp)
 add_library(crushband::io ALIAS io)
 target_include_directories(io PUBLIC include)
 # HDF5 stays private: only io/ knows file formats. Its headers include mpi.h.
 target_link_libraries(io PRIVATE HDF5::HDF5 MPI::MPI_C)
+target_link_libraries(io PRIVATE nlohmann_json::nlohmann_json)

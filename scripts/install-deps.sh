@@ -9,7 +9,7 @@ packages=(
   libdeal.ii-dev
   libhdf5-openmpi-dev libopenmpi-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  libtomlplusplus-dev libcli11-dev
+  libtomlplusplus-dev libcli11-dev nlohmann-json3-dev
   gnuplot-nox
 )
 

@@ -6,6 +6,9 @@
 
 namespace crushband::scene {
 
+// Every strain of a path, as a table row or as the [path] strain: beyond it small strain means nothing.
+const Range strain_range = Range::closed(-0.5, 0.5);
+
 std::vector<material::Tensor2> read_strain_table(const std::filesystem::path& file) {
   std::ifstream in(file);
   if (!in) throw InputError(file.string() + ": cannot open strain table");
@@ -53,6 +56,9 @@ std::vector<material::Tensor2> read_strain_table(const std::filesystem::path& fi
       }
       if (used == 0 || !std::isfinite(v))
         throw InputError(file.string() + ":" + std::to_string(line_no) + ": '" + cell + "' is not a number");
+      if (!strain_range.contains(v))
+        throw InputError(file.string() + ":" + std::to_string(line_no) + ": strain " + cell + " must be in " +
+                         strain_range.str());
       const auto [i, j] = columns[c];
       e(i, j) = e(j, i) = v;
     }
@@ -85,7 +91,7 @@ PointCase load_point_case(const std::filesystem::path& file) {
     path.steps = long(path.table.size());
   } else {
     path.type = type == "isotropic" ? PathType::isotropic : PathType::plane_strain_compression;
-    path.strain = t.number("strain", Range::closed(-0.5, 0.5));
+    path.strain = t.number("strain", strain_range);
     if (path.strain == 0.0) t.fail("strain", "0", "must be non-zero, in [-0.5, 0.5] (compression negative)");
     path.steps = t.integer("steps", 1, 10'000'000);
   }

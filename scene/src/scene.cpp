@@ -1,6 +1,11 @@
 #include "crushband/scene/scene.hpp"
 
+#include <unistd.h>
+
+#include <algorithm>
+
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <random>
 #include <sstream>
@@ -80,10 +85,70 @@ FemSettings read_fem(TableReader t, const Loading& loading) {
 
 OutputSettings read_output(TableReader t) {
   OutputSettings o;
-  if (t.has("directory")) o.directory = t.string("directory");
+  if (t.has("directory")) {
+    o.directory = t.string("directory");
+    if (o.directory.empty()) t.fail("directory", "\"\"", "must name a folder (leave the key out for out/<name>)");
+  }
   o.figures = t.boolean("figures", true);
   t.finish();
   return o;
+}
+
+// The run name names the output folder, so it must be one plain file name.
+std::string read_name(TableReader& root, const std::filesystem::path& file) {
+  const std::string name = root.has("name") ? root.string("name") : file.stem().string();
+  const bool plain = !name.empty() && name != "." && name != ".." &&
+                     std::none_of(name.begin(), name.end(), [](unsigned char c) { return c == '/' || c == '\\' || c < 0x20; });
+  if (!plain)
+    root.fail("name", "\"" + name + "\"", "must be a plain file name (not empty, no '/', '\\' or control characters, not '.' or '..')");
+  return name;
+}
+
+std::string with_unit(double x, const char* unit) {
+  char text[64];
+  std::snprintf(text, sizeof text, "%.3g %s", x, unit);
+  return text;
+}
+
+double physical_memory_bytes() { return double(sysconf(_SC_PHYS_PAGES)) * double(sysconf(_SC_PAGESIZE)); }
+
+// Refuses a discretisation too coarse to mean anything or too large for this machine, before any
+// solver allocates. `cells` are the particles or elements, `bytes` the estimated memory.
+void check_size(TableReader& t, std::string_view key, double value, double across, double count, double bytes,
+                const char* what) {
+  const std::string v = with_unit(value, "m");
+  if (!(across >= min_points_across))
+    t.fail(key, v, "gives " + with_unit(across, what) + " across the specimen; at least " +
+                       with_unit(min_points_across, "") + "are needed");
+  const double ram = max_memory_fraction * physical_memory_bytes();
+  if (!(count <= max_discretisation_size) || !(bytes <= ram))
+    t.fail(key, v, "gives about " + with_unit(count, what) + " and " + with_unit(bytes * 1e-9, "GB") +
+                       " of memory; the limits are " + with_unit(max_discretisation_size, what) + " and " +
+                       with_unit(ram * 1e-9, "GB") + " (90 % of this machine's memory)");
+}
+
+void check_sph_size(TableReader root, const Scene& s) {
+  const SphSettings& sph = *s.sph;
+  const double across = std::min(s.geometry.width, s.geometry.height) / sph.spacing;
+  const double columns = std::ceil(s.geometry.width / sph.spacing);
+  const double particles = columns * (std::ceil(s.geometry.height / sph.spacing) + 2.0 * double(sph.boundary_layers));
+  // Measured: 2.3 kB per particle at k_h = 1.5 (the neighbour lists grow as k_h²).
+  const double bytes = particles * 2.5e3 * (sph.kh / 1.5) * (sph.kh / 1.5);
+  TableReader t = root.table("sph");
+  check_size(t, "delta", sph.spacing, across, particles, bytes, "particles");
+}
+
+void check_fem_size(TableReader root, const Scene& s) {
+  const FemSettings& f = *s.fem;
+  const Geometry& g = s.geometry;
+  double cells = g.width * g.height / (f.element_size * f.element_size);
+  if (f.neck_element_size && g.notch) cells += g.width * 2.0 * g.notch->height / std::pow(*f.neck_element_size, 2);
+  const double per_cell = 2.0 * double(f.degree_displacement * f.degree_displacement) +
+                          double(f.degree_nonlocal * f.degree_nonlocal);
+  // Measured: 5.4 kB per dof with UMFPACK at 1e5 dofs (Q2/Q1); the factor grows with the mesh.
+  const double dofs = cells * per_cell, bytes = dofs * 8e3;
+  TableReader t = root.table("fem");
+  check_size(t, "element_size", f.element_size, std::min(g.width, g.height) / f.element_size, dofs, bytes, "dofs");
 }
 
 }  // namespace
@@ -92,6 +157,9 @@ namespace {
 
 // Sets one dotted key of `doc` to a TOML value, creating the tables on its way.
 void apply_override(toml::table& doc, const std::filesystem::path& file, const std::string& assignment) {
+  if (assignment.find_first_of("\n\r") != std::string::npos)
+    throw InputError(file.string() + ": override '" + assignment.substr(0, assignment.find_first_of("\n\r")) +
+                     "...': a value may not contain a line break");
   const auto eq = assignment.find('=');
   const std::string key = eq == std::string::npos ? "" : assignment.substr(0, eq);
   if (key.empty() || key.front() == '.' || key.back() == '.')
@@ -132,7 +200,7 @@ Scene load_scene(const std::filesystem::path& file, std::span<const std::string>
     }
     s.text = text.str();
   }
-  s.name = root.has("name") ? root.string("name") : file.stem().string();
+  s.name = read_name(root, file);
   for (const char* required : {"geometry", "loading"})
     if (!root.has(required)) throw InputError(file.string() + ": missing table [" + std::string(required) + "]");
   s.geometry = read_geometry(root.table("geometry"));
@@ -144,6 +212,8 @@ Scene load_scene(const std::filesystem::path& file, std::span<const std::string>
   if (root.has("output")) s.output = read_output(root.table("output"));
   if (!s.sph && !s.fem) throw InputError(file.string() + ": a scene needs a [sph] or a [fem] section (or both)");
   root.finish();
+  if (s.sph) check_sph_size(root, s);
+  if (s.fem) check_fem_size(root, s);
   return s;
 }
 

@@ -11,6 +11,8 @@
 #include <optional>
 
 #include "crushband/io/csv.hpp"
+#include "crushband/io/run_folder.hpp"
+#include "crushband/io/run_summary.hpp"
 #include "crushband/io/gnuplot.hpp"
 #include "crushband/io/interrupt.hpp"
 #include "crushband/io/particle_snapshots.hpp"
@@ -103,20 +105,25 @@ std::string duration(double seconds) {
   return text;
 }
 
-}  // namespace
+// The peak and the largest E_kin/W_ext of the rows a resumed run keeps.
+void summarise_kept_curve(const std::filesystem::path& curve_csv, RunSummary& summary) {
+  const auto t = io::read_csv(curve_csv);
+  const auto &strain = t.at("axial_strain"), &q = t.at("differential_stress"), &quasi = t.at("ekin_over_wext");
+  for (std::size_t k = 0; k < q.size(); ++k) {
+    if (q[k] > summary.peak_differential_stress) summary.peak_differential_stress = q[k], summary.strain_at_peak = strain[k];
+    summary.max_quasi_static = std::max(summary.max_quasi_static, quasi[k]);
+  }
+}
 
-RunSummary run(const scene::Scene& scene, const RunOptions& o) {
-  using clock = std::chrono::steady_clock;
+using clock = std::chrono::steady_clock;
+
+// The run in its folder: the solver, its curve, snapshots and checkpoints, step by step.
+void run_in_folder(const scene::Scene& scene, const RunOptions& o, RunSummary& summary) {
   const auto start = clock::now();
-  std::filesystem::create_directories(o.out);
   const std::filesystem::path checkpoint = o.out / "checkpoint.h5";
   Solver solver(scene);
   if (o.resume) solver.read_checkpoint(checkpoint);
-  else {
-    std::ofstream(o.out / "scene.toml") << scene.text;
-  }
   const Particles& p = solver.particles();
-  RunSummary summary;
   summary.particles = long(p.x.cols());
   summary.domain_particles = p.domain;
 
@@ -131,29 +138,33 @@ RunSummary run(const scene::Scene& scene, const RunOptions& o) {
       o.resume ? io::ParticleSnapshots(o.out / "particles.h5", solver.step_count())
                : io::ParticleSnapshots(o.out / "particles.h5", scene.text, o.version);
   SnapshotFields fields(std::size_t(p.x.cols()));
+  if (o.resume) summarise_kept_curve(o.out / "curve.csv", summary);
 
   const scene::SphSettings& sph = *scene.sph;
   const long total = solver.step_count() + solver.steps_to_finish();
   const long curve_every = std::max(1L, long(double(total) * sph.output_interval / scene.loading.final_strain / 20.0));
   const long snapshot_every = std::max(1L, long(double(total) * sph.output_interval / scene.loading.final_strain));
-  if (!o.resume) {
-    curve.row(curve_row(solver, solver.measures()));
-    fields.write(snapshots, solver);
-  }
-
+  // Each step has at most one curve row and one snapshot: a resumed run holds its checkpoint's.
+  long last_row = o.resume ? solver.step_count() : -1, last_snapshot = last_row;
   auto record = [&](bool snapshot) {
     const Measures m = solver.measures();
-    curve.row(curve_row(solver, m));
-    if (m.differential_stress > summary.peak_differential_stress) {
-      summary.peak_differential_stress = m.differential_stress;
-      summary.strain_at_peak = m.axial_strain;
+    if (solver.step_count() != last_row) {
+      curve.row(curve_row(solver, m));
+      last_row = summary.steps = solver.step_count();
+      summary.final_strain = m.axial_strain;
+      if (m.differential_stress > summary.peak_differential_stress) {
+        summary.peak_differential_stress = m.differential_stress;
+        summary.strain_at_peak = m.axial_strain;
+      }
+      summary.max_quasi_static = std::max(summary.max_quasi_static, m.quasi_static);
     }
-    summary.max_quasi_static = std::max(summary.max_quasi_static, m.quasi_static);
-    if (snapshot) {
+    if (snapshot && solver.step_count() != last_snapshot) {
       fields.write(snapshots, solver);
       solver.write_checkpoint(checkpoint);
+      last_snapshot = solver.step_count();
     }
   };
+  record(true);
 
   std::optional<io::InterruptGuard> interrupt(std::in_place);
   const bool terminal = isatty(STDERR_FILENO);
@@ -167,6 +178,7 @@ RunSummary run(const scene::Scene& scene, const RunOptions& o) {
       if (snapshot || n % curve_every == 0) record(snapshot);
       if (interrupt->requested()) {
         summary.interrupted = true;
+        summary.stop_signal = interrupt->signal_number();
         break;
       }
       const auto now = clock::now();
@@ -194,8 +206,59 @@ RunSummary run(const scene::Scene& scene, const RunOptions& o) {
   write_final_particles(o.out / "final_particles.csv", solver);
   if (o.figures) write_figures(o.out, scene.name);
   summary.steps = solver.step_count();
+  summary.reached_end = solver.finished();
   summary.final_strain = solver.measures().axial_strain;
   summary.wall_seconds = std::chrono::duration<double>(clock::now() - start).count();
+}
+
+io::RunRecord started_record(const scene::Scene& scene, const RunOptions& o) {
+  io::RunRecord r;
+  // A resumed run adds this invocation's wall time to the earlier ones'.
+  if (o.resume && std::filesystem::exists(o.out / "summary.json")) r = io::read_run_record(o.out / "summary.json");
+  r.solver = "sph", r.scene_name = scene.name, r.scene_file = scene.file.string();
+  r.version = o.version, r.commit = o.commit;
+  r.status = "running", r.reason.clear();
+  r.target_strain = scene.loading.final_strain;
+  return r;
+}
+
+void write_ended_record(const std::filesystem::path& dir, io::RunRecord r, const RunSummary& s,
+                        const std::string& status, const std::string& reason, double seconds) {
+  r.status = status, r.reason = reason;
+  r.wall_seconds += seconds;
+  r.steps = s.steps, r.size = s.particles;
+  r.final_strain = s.final_strain;
+  r.peak_differential_stress = s.peak_differential_stress, r.strain_at_peak = s.strain_at_peak;
+  r.max_ekin_over_wext = s.max_quasi_static;
+  io::write_run_record(dir / "summary.json", r);
+}
+
+}  // namespace
+
+RunSummary run(const scene::Scene& scene, const RunOptions& o) {
+  const auto start = clock::now();
+  using Use = io::RunFolder::Use;
+  const io::RunFolder folder(o.out, o.resume ? Use::resume : o.overwrite ? Use::overwrite : Use::fresh);
+  if (!o.resume) io::write_text_file(o.out / "scene.toml", scene.text);
+  const io::RunRecord record = started_record(scene, o);
+  io::write_run_record(o.out / "summary.json", record);
+  RunSummary summary;
+  auto seconds = [&] { return std::chrono::duration<double>(clock::now() - start).count(); };
+  try {
+    run_in_folder(scene, o, summary);
+  } catch (const std::exception& e) {
+    const bool unstable = dynamic_cast<const Instability*>(&e) != nullptr;
+    try {  // a full disk may refuse this too; the error that stopped the run is what matters
+      write_ended_record(o.out, record, summary, unstable ? "unstable" : "failed", e.what(), seconds());
+    } catch (const std::exception&) {
+    }
+    throw;
+  }
+  const std::string status = summary.interrupted ? "interrupted" : summary.reached_end ? "finished" : "step_limit";
+  const std::string reason = summary.interrupted ? "signal " + std::to_string(summary.stop_signal)
+                             : summary.reached_end ? ""
+                                                   : "stopped after " + std::to_string(o.max_steps) + " steps (--steps)";
+  write_ended_record(o.out, record, summary, status, reason, seconds());
   return summary;
 }
 

@@ -1,8 +1,10 @@
 #include "crushband/sph/solver.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
+#include "crushband/io/errors.hpp"
 #include "crushband/io/hdf5.hpp"
 #include "crushband/scene/input.hpp"
 #include "crushband/sph/nonlocal.hpp"
@@ -365,36 +367,49 @@ void Solver::write_checkpoint(const std::filesystem::path& file) const {
     const double scalars[] = {double(step_), time_, axial_strain_, platen_velocity_, external_work_, internal_work_,
                               viscous_work_};
     h5.write("/scalars", scalars, {std::size(scalars)});
+    h5.close();  // a write refused here must not become the checkpoint
   }
   std::filesystem::rename(tmp, file);
 }
 
 void Solver::read_checkpoint(const std::filesystem::path& file) {
+  try {
+    restore_checkpoint(file);
+  } catch (const io::FormatError& e) {
+    throw io::FormatError(std::string("corrupted checkpoint: ") + e.what() + "; the run cannot be continued from it");
+  }
+}
+
+void Solver::restore_checkpoint(const std::filesystem::path& file) {
   io::Hdf5File h5(file, io::Hdf5File::Mode::read);
   if (h5.read_attribute("/", "scene") != scene_.text)
-    throw std::runtime_error(file.string() + ": the checkpoint was written for another scene");
+    throw io::FormatError(file.string() + ": was written for another scene");
   const std::size_t n = std::size_t(p_.x.cols()), domain = std::size_t(p_.domain);
   auto read = [&](const std::string& name, std::size_t size) {
     std::vector<double> v = h5.read(name);
-    if (v.size() != size) throw std::runtime_error(file.string() + ": " + name + " has the wrong size");
+    if (v.size() != size) throw io::FormatError(file.string() + ": " + name + " has the wrong size");
+    if (!std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); }))
+      throw io::FormatError(file.string() + ": " + name + " holds a value that is not finite");
     return v;
   };
   const auto x = read("/position", 2 * n), v = read("/velocity", 2 * n), built = read("/neighbours_built_at", 2 * n);
+  const auto states = read("/material_state", domain * state_size);
+  const auto top = read("/top_force", domain), bottom = read("/bottom_force", domain);
+  const auto density = read("/density", n), s = read("/scalars", 7);
+  // Everything is read and checked before the solver changes, so a bad file leaves it as it was.
   std::copy(x.begin(), x.end(), p_.x.data());
   std::copy(v.begin(), v.end(), p_.v.data());
-  p_.rho = read("/density", n);
+  p_.rho = density;
   Positions<2> at(2, Eigen::Index(n));
   std::copy(built.begin(), built.end(), at.data());
   neighbours_.build(at, kernel_.support() + skin_);
   update_neighbours();
-  const auto states = read("/material_state", domain * state_size);
   for (std::size_t i = 0; i < domain; ++i) {
     unpack(&states[i * state_size], p_.state[i]);
     p_.stress[i] = p_.state[i].stress;
   }
-  top_force_ = read("/top_force", domain);
-  bottom_force_ = read("/bottom_force", domain);
-  const auto s = read("/scalars", 7);
+  top_force_ = top;
+  bottom_force_ = bottom;
   step_ = long(s[0]);
   time_ = s[1];
   axial_strain_ = s[2];

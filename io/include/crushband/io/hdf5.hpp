@@ -1,6 +1,8 @@
 #pragma once
 // HDF5 files of double arrays and string attributes, through the one HDF5 of the program (the
-// OpenMPI build that deal.II links). Used for particle snapshots and checkpoints.
+// OpenMPI build that deal.II links). Used for particle snapshots and checkpoints. Every dataset
+// is checksummed and verified on read: a damaged file is a FormatError, a refused write a
+// WriteError (crushband/io/errors.hpp).
 #include <cstdint>
 #include <filesystem>
 #include <span>
@@ -27,6 +29,8 @@ class Hdf5File {
   std::vector<std::string> children(const std::string& group) const;  // names, in creation order
   void remove(const std::string& path);
   void flush();
+  // Closes the file, throwing if what it buffered could not be written (the destructor cannot).
+  void close();
   const std::filesystem::path& file() const { return file_; }
 
  private:

@@ -79,6 +79,12 @@ struct Scene {
   std::string text;  // the file as read, stored with every output
 };
 
+// Limits checked before any solver allocates: particles (SPH) or elements (FEM) across the
+// narrower side of the specimen, particles or dofs in all, and the estimated memory.
+inline constexpr double min_points_across = 10.0;
+inline constexpr double max_discretisation_size = 2e7;
+inline constexpr double max_memory_fraction = 0.9;
+
 // The scene of a file, with `overrides` ("table.key=value", TOML values) applied over it before
 // validation; the stored text is then the resulting document, so every output records them.
 Scene load_scene(const std::filesystem::path& file, std::span<const std::string> overrides = {});

@@ -1,7 +1,8 @@
 #pragma once
-// A whole SPH run of a scene (cases/README.md, "Output of crushband run"): the force curve,
-// particle snapshots (HDF5 + XDMF), checkpoints, figures and a progress line. Ctrl-C stops at the
-// end of the current step and writes the state and a checkpoint that --resume continues.
+// A whole SPH run of a scene (docs/outputs.md): the force curve, particle snapshots (HDF5 + XDMF),
+// checkpoints, figures, summary.json and a progress line. The run owns its folder (io::RunFolder)
+// while it lasts. Ctrl-C or SIGTERM stops at the end of the current step and writes the state and
+// a checkpoint that --resume continues.
 #include <filesystem>
 #include <string>
 
@@ -15,6 +16,8 @@ struct RunOptions {
   long max_steps = -1;        // stop after this many steps of this invocation (smoke runs); -1: to the end
   bool figures = true;
   std::string version;        // stored in every output
+  bool overwrite = false;     // clear a folder that holds an earlier run (never one that holds other files)
+  std::string commit;         // git commit of the build, in summary.json
 };
 
 struct RunSummary {
@@ -23,7 +26,9 @@ struct RunSummary {
   double peak_differential_stress = 0.0, strain_at_peak = 0.0;  // q_d [Pa], γ_a
   double max_quasi_static = 0.0;                                // largest E_kin/W_ext at an output
   double final_strain = 0.0;
-  bool interrupted = false;  // Ctrl-C
+  bool interrupted = false;  // Ctrl-C or SIGTERM
+  int stop_signal = 0;       // the signal that interrupted the run
+  bool reached_end = false;  // the platen reached final_strain (not stopped by --steps or a signal)
 };
 
 RunSummary run(const scene::Scene& scene, const RunOptions& options);

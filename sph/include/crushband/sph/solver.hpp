@@ -79,9 +79,12 @@ class Solver {
 
   // Everything that determines the continuation, so a resumed run matches an uninterrupted one.
   void write_checkpoint(const std::filesystem::path& file) const;
+  // A checkpoint that fails its checksums, holds non-finite values or belongs to another scene is
+  // an io::FormatError that starts "corrupted checkpoint", and the solver is left as it was.
   void read_checkpoint(const std::filesystem::path& file);
 
  private:
+  void restore_checkpoint(const std::filesystem::path& file);
   void update_neighbours();
   void extrapolate_to_dummies();
   void velocity_gradient_and_continuity();

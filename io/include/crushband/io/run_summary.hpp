@@ -1,0 +1,35 @@
+#pragma once
+// summary.json: what a run folder holds and how its run ended, for scripts and the study cache
+// (docs/outputs.md). Written when the run starts (status "running": a run killed outright keeps
+// that) and again when it ends, each time whole (a temporary file renamed over the old one).
+#include <filesystem>
+#include <string>
+
+namespace crushband::io {
+
+struct RunRecord {
+  std::string solver;                // "sph" or "fem"
+  std::string scene_name, scene_file;
+  std::string version, commit;
+  // running, finished, step_limit (--steps), interrupted (with the signal), unstable, stopped
+  // (FEM: no load step converged), failed (an error, e.g. a full disk); `reason` says why for
+  // all but finished.
+  std::string status = "running";
+  std::string reason;
+  double wall_seconds = 0.0;
+  long steps = 0;
+  double target_strain = 0.0, final_strain = 0.0;       // γ_a
+  double peak_differential_stress = 0.0;                // q_d [Pa]
+  double strain_at_peak = 0.0;                          // γ_a
+  double max_ekin_over_wext = 0.0;                      // largest E_kin/W_ext at an output
+  long size = 0;                                        // particles (SPH) or dofs (FEM)
+};
+
+void write_run_record(const std::filesystem::path& file, const RunRecord& record);
+// Throws FormatError when the file is missing, not JSON or lacks a field.
+RunRecord read_run_record(const std::filesystem::path& file);
+
+// A small text file (a run's scene.toml) written whole or not at all: WriteError naming the file.
+void write_text_file(const std::filesystem::path& file, const std::string& text);
+
+}  // namespace crushband::io

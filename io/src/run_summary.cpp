@@ -1,0 +1,59 @@
+#include "crushband/io/run_summary.hpp"
+
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "crushband/io/errors.hpp"
+
+namespace crushband::io {
+
+namespace {
+// One list of the fields, so the writer and the reader cannot disagree.
+template <class Record, class Visit>
+void for_each_field(Record& r, Visit&& visit) {
+  visit("solver", r.solver), visit("scene_name", r.scene_name), visit("scene_file", r.scene_file);
+  visit("version", r.version), visit("commit", r.commit), visit("status", r.status), visit("reason", r.reason);
+  visit("wall_seconds", r.wall_seconds), visit("steps", r.steps), visit("size", r.size);
+  visit("target_strain", r.target_strain), visit("final_strain", r.final_strain);
+  visit("peak_differential_stress_Pa", r.peak_differential_stress), visit("strain_at_peak", r.strain_at_peak);
+  visit("max_ekin_over_wext", r.max_ekin_over_wext);
+}
+}  // namespace
+
+void write_text_file(const std::filesystem::path& file, const std::string& text) {
+  const std::filesystem::path tmp = file.string() + ".tmp";
+  {
+    std::ofstream out(tmp);
+    out << text;
+    out.flush();
+    if (!out) {
+      const std::string reason = std::strerror(errno);
+      std::filesystem::remove(tmp);
+      throw WriteError(file.string() + ": cannot write: " + reason);
+    }
+  }
+  std::filesystem::rename(tmp, file);
+}
+
+void write_run_record(const std::filesystem::path& file, const RunRecord& record) {
+  nlohmann::ordered_json j;
+  for_each_field(record, [&](const char* key, const auto& value) { j[key] = value; });
+  write_text_file(file, j.dump(2) + "\n");
+}
+
+RunRecord read_run_record(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  if (!in) throw FormatError(file.string() + ": no run summary");
+  RunRecord r;
+  try {
+    const nlohmann::json j = nlohmann::json::parse(in);
+    for_each_field(r, [&](const char* key, auto& value) { j.at(key).get_to(value); });
+  } catch (const nlohmann::json::exception& e) {
+    throw FormatError(file.string() + ": not a run summary (" + e.what() + ")");
+  }
+  return r;
+}
+
+}  // namespace crushband::io
