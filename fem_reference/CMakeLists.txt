@@ -1,4 +1,4 @@
-# The FEM reference (MODEL.md §5): deal.II gradient-damage solver using shared_material.
+# The FEM reference (docs/model.md §5): deal.II gradient-damage solver using shared_material.
 # Linked to deal.II's imported targets directly (not DEAL_II_SETUP_TARGET, which would impose
 # its -std=c++17 -g -O2 on our C++20 Release flags).
 add_library(fem_reference

@@ -1,4 +1,4 @@
-# The SPH solver (MODEL.md §3–4): kernel, neighbour search, specimen, operators, solver and runs.
+# The SPH solver (docs/model.md §3–4): kernel, neighbour search, specimen, operators, solver and runs.
 add_library(sph
   src/specimen.cpp
   src/solver.cpp

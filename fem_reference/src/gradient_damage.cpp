@@ -1,6 +1,6 @@
 // The deal.II side of the FEM reference, in the phases of deal.II's step-44: setup (mesh, dofs,
 // history), assemble (residual and consistent tangent of the coupled system), solve (UMFPACK),
-// output. Equation numbers refer to MODEL.md §5.
+// output. Equation numbers refer to docs/model.md §5.
 #include "crushband/fem/gradient_damage.hpp"
 
 #include <deal.II/base/multithread_info.h>
@@ -124,7 +124,7 @@ struct GradientDamageSolver::Impl {
         options(s.model.options),
         model(s.model.damage.model),
         // The integral form is solved as its second-order approximation, the implicit gradient
-        // model with l² = A2 (MODEL.md §5): both read the same scene.
+        // model with l² = A2 (docs/model.md §5): both read the same scene.
         gradient(s.model.options.damage && (s.model.damage.model == scene::NonlocalModel::gradient ||
                                             s.model.damage.model == scene::NonlocalModel::integral)),
         custom(std::move(c)),
@@ -327,7 +327,7 @@ struct GradientDamageSolver::Impl {
     return kappa_n + (nonlocal - kappa_n) * slope;
   }
 
-  // ε_eq of the current iterate: of εᵖ_n+1 for the plastic driver (fully implicit, MODEL.md §5),
+  // ε_eq of the current iterate: of εᵖ_n+1 for the plastic driver (fully implicit, docs/model.md §5),
   // of the driver's total strain otherwise.
   double source(const material::Parameters& p, const material::State& n, const material::Update& u,
                 const Tensor2& strain) const {

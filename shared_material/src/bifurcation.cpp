@@ -9,7 +9,7 @@
 namespace crushband::material {
 
 Tangent continuum_tangent(const Parameters& p, const ModelOptions& o, const State& s) {
-  // Rate equations at the state (MODEL.md §1–2):
+  // Rate equations at the state (docs/model.md §1–2):
   //   dσ = fCᵉ:(dε − φ̇F) + S_d·dd,  S_d = ∂σ/∂d at fixed εᵉ (f′Cᵉ:εᵉ for the secant form)
   //   dp_c = −ϑφ̇(2p − p_c)p_c + p_c g′/λ_d·dd
   //   dd = D·(N_ε:dε + φ̇ N_p:F),  D = d′(κ) while κ grows

@@ -69,7 +69,7 @@ ReturnMappingResult return_mapping(const Parameters& p, const Tensor2& trial_str
   const Tensor2 s_tr = deviator(trial_stress);
   const double s_norm = s_tr.norm(), q_tr = std::sqrt(1.5) * s_norm;
 
-  // Jacobian of (R1, R2, R3) in (p, p_c, Δφ), MODEL.md §2:
+  // Jacobian of (R1, R2, R3) in (p, p_c, Δφ), docs/model.md §2:
   // R1 = p − p_tr + KΔφ(2p − p_c), R2 = p_c − p_c*·exp(−ϑΔφ(2p − p_c)), R3 = q²/M² + p(p − p_c).
   auto jacobian = [&](const LocalSolution& s, double dphi) {
     const double a = 1.0 + 6.0 * shear * dphi / M2;

@@ -5,7 +5,7 @@
 namespace crushband::material {
 
 namespace {
-// MODEL.md §8; k̄ is not in the paper: 1e-6 (MODEL.md §1).
+// docs/model.md §8; k̄ is not in the paper: 1e-6 (docs/model.md §1).
 constexpr Parameters bentheim{.E = 19.2e9, .nu = 0.27, .rho0 = 1980.0, .M = 1.2, .void_ratio = 0.2953,
                               .pc0 = -420e6, .theta = 0.88, .k = 10.0, .a = 1.0, .b = 380.0,
                               .lambda = 0.12, .kappa_swelling = 0.07, .lambda_d = 2.2,

@@ -26,7 +26,7 @@ Tensor2 embed(const Eigen::Matrix2d& m) {
   return t;
 }
 
-// Jaumann rotation over one step: T ← T + (W·T − T·W), W = skew(L)Δt (MODEL.md §3).
+// Jaumann rotation over one step: T ← T + (W·T − T·W), W = skew(L)Δt (docs/model.md §3).
 void rotate(Tensor2& t, const Tensor2& spin) { t += spin * t - t * spin; }
 
 std::string where(long step, int i, const Eigen::Vector2d& x) {
@@ -150,7 +150,7 @@ void Solver::extrapolate_to_dummies() {
 }
 
 // L_i = Σ_j V_j (v_j − v_i) ⊗ ∇_iW_ij (Eq. 28), optionally times the inverse of
-// Σ_j V_j (x_j − x_i) ⊗ ∇_iW_ij; ρ̇_i = Σ_j m_j (v_i − v_j)·∇_iW_ij (Eq. 29, MODEL.md sign).
+// Σ_j V_j (x_j − x_i) ⊗ ∇_iW_ij; ρ̇_i = Σ_j m_j (v_i − v_j)·∇_iW_ij (Eq. 29, sign of docs/model.md §3).
 void Solver::velocity_gradient_and_continuity() {
   const int domain = int(p_.domain);
   const bool correct = scene_.sph->kernel_correction;
@@ -231,7 +231,7 @@ void Solver::nonlocal_equivalent_strain() {
   }
 }
 
-// Eq. 30 with flexible confinement in the form that keeps σ = σ_c·1 at rest (MODEL.md §3):
+// Eq. 30 with flexible confinement in the form that keeps σ = σ_c·1 at rest (docs/model.md §3):
 // a_i = Σ_j m_j [(σ_i − σ_c1)/ρ_i² + (σ_j − σ_c1)/ρ_j² − Π_ij 1]·∇_iW_ij, over domain and dummies.
 void Solver::momentum() {
   const int domain = int(p_.domain);
@@ -270,7 +270,7 @@ void Solver::momentum() {
   }
 }
 
-// Symplectic Euler (MODEL.md §3): v, then x, then ρ; the dummies move with their platen.
+// Symplectic Euler (docs/model.md §3): v, then x, then ρ; the dummies move with their platen.
 void Solver::integrate() {
   const int n = int(p_.x.cols()), domain = int(p_.domain);
 #pragma omp parallel for schedule(static)

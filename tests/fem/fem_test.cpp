@@ -1,4 +1,4 @@
-// The FEM reference (MODEL.md §5): patch test on a distorted mesh, quadratic Newton in a plastic
+// The FEM reference (docs/model.md §5): patch test on a distorted mesh, quadratic Newton in a plastic
 // step, the reaction identity, l → 0 consistency of the gradient equation, and the Peerlings
 // et al. (1996) bar against its analytic solution.
 #include <gtest/gtest.h>

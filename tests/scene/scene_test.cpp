@@ -1,4 +1,4 @@
-// Scene files: the shipped default scene reads as MODEL.md §8 describes it; bad scenes give
+// Scene files: the shipped default scene reads as docs/model.md §8 describes it; bad scenes give
 // errors naming file, key and range.
 #include <gtest/gtest.h>
 

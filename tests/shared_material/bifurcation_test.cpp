@@ -1,4 +1,4 @@
-// Acoustic tensor and det A/det Aᵉ over the band angle β (MODEL.md §6, §9).
+// Acoustic tensor and det A/det Aᵉ over the band angle β (docs/model.md §6, §9).
 #include <gtest/gtest.h>
 
 #include <numbers>
@@ -52,7 +52,7 @@ TEST(Bifurcation, DrySideLosesEllipticityAndTheCapDoesNot) {
 }
 
 TEST(Bifurcation, DamageOnsetLosesEllipticityAtOnce) {
-  // MODEL.md §9: with damage from total strain measured from the pre-stressed state, damage
+  // docs/model.md §9: with damage from total strain measured from the pre-stressed state, damage
   // starts before yield and det A/det Aᵉ drops from +1 to below zero in the first damaging step.
   const Parameters p = preset_or_die("tuffeau");
   ModelOptions o;

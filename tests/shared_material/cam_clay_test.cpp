@@ -1,4 +1,4 @@
-// Modified Cam-Clay return mapping (MODEL.md §2): elastic region, consistency, closed-form
+// Modified Cam-Clay return mapping (docs/model.md §2): elastic region, consistency, closed-form
 // isotropic compression, an independent rate integration, and first-order step convergence.
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-// Grain crushing coupled to hardening (MODEL.md §1–2): isotropic compression does not damage;
+// Grain crushing coupled to hardening (docs/model.md §1–2): isotropic compression does not damage;
 // p_c = p_c0·exp(−ϑ ε_v^p)·exp((g(d) − 1)/λ_d) holds at every step of any path.
 #include <gtest/gtest.h>
 
@@ -64,7 +64,7 @@ double onset_strain(const Parameters& p, const ModelOptions& o, double confining
 }  // namespace
 
 TEST(Readings, StressFreeReferenceDelaysOnsetWithConfinementAndInitialDoesNot) {
-  // MODEL.md §1/§9: J2 is the same under both references, I1 is not; from the pre-stressed state
+  // docs/model.md §1/§9: J2 is the same under both references, I1 is not; from the pre-stressed state
   // the onset ignores σ_c, from the stress-free state confinement delays it.
   const Parameters p = preset_or_die("tuffeau");
   ModelOptions initial, stress_free;

@@ -1,4 +1,4 @@
-// Damage law, de Vree equivalent strain, degradation and stiffness factor (MODEL.md §1).
+// Damage law, de Vree equivalent strain, degradation and stiffness factor (docs/model.md §1).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -31,7 +31,7 @@ TEST(Damage, SlopeMatchesCentralDifferenceAndNeverDecreases) {
       EXPECT_GE(damage(p, kappa), previous);
       previous = damage(p, kappa);
     }
-    // MODEL.md §9: dd/dκ at κ0⁺ is 1/κ0 + a·b.
+    // docs/model.md §9: dd/dκ at κ0⁺ is 1/κ0 + a·b.
     EXPECT_NEAR(damage_slope(p, p.kappa0 * (1 + 1e-12)), 1.0 / p.kappa0 + p.a * p.b, 1e-6 / p.kappa0);
   }
 }

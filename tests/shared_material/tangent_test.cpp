@@ -1,4 +1,4 @@
-// Consistent tangent ∂σ/∂ε and ∂σ/∂ε̄ against central finite differences (MODEL.md §2).
+// Consistent tangent ∂σ/∂ε and ∂σ/∂ε̄ against central finite differences (docs/model.md §2).
 #include <gtest/gtest.h>
 
 #include "crushband/material/damage.hpp"

@@ -1,4 +1,4 @@
-// Wendland C2 kernel (MODEL.md §3): continuous normalisation, odd moments and A2 in 2D and 3D
+// Wendland C2 kernel (docs/model.md §3): continuous normalisation, odd moments and A2 in 2D and 3D
 // by Gauss–Legendre quadrature (exact for these polynomials), and the gradient against central
 // differences.
 #include <gtest/gtest.h>

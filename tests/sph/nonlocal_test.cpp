@@ -1,4 +1,4 @@
-// Nonlocal operators on a square lattice (MODEL.md §3): the normalised integral average keeps a
+// Nonlocal operators on a square lattice (docs/model.md §3): the normalised integral average keeps a
 // constant field at free surfaces where the raw sum does not; the Morris Laplacian is exact (to
 // rounding) for linear fields and reproduces a quadratic's Laplacian in the interior up to the
 // lattice's discrete error at k_h = 1.5.

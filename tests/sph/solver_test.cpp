@@ -1,4 +1,4 @@
-// The SPH solver (MODEL.md §3–4) on small specimens: invariants (rest under matching
+// The SPH solver (docs/model.md §3–4) on small specimens: invariants (rest under matching
 // confinement, energy, momentum, mirror symmetry), the elastic plane-strain stiffness, platen
 // force balance, localisation in the neck, resume, and the instability diagnostics.
 #include <gtest/gtest.h>
@@ -88,7 +88,7 @@ TEST(Solver, TimeStepAndWaveSpeed) {
   EXPECT_NEAR(s.time_step(), 0.1 * 0.75e-3 / s.wave_speed(), 1e-20);  // Δt = C0 h / c_s
 }
 
-// σ = σ_c·1 under confinement σ_c between fixed plates stays at rest (MODEL.md §3): bonded and
+// σ = σ_c·1 under confinement σ_c between fixed plates stays at rest (docs/model.md §3): bonded and
 // frictionless, with damage and plasticity on and a V-notch (free surfaces of every orientation).
 TEST(Solver, PrestressedSpecimenUnderMatchingConfinementStaysAtRest) {
   for (auto contact : {scene::PlatenContact::bonded, scene::PlatenContact::frictionless}) {

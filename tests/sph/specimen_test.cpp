@@ -11,7 +11,7 @@ using namespace crushband;
 
 TEST(Specimen, TuffeauMatchesThePapersParticleCount) {
   // 70 × 140 mm at Δ = 2 mm: 35 × 70 = 2450 domain particles; with 4 layers per platen, 280
-  // dummies, 2730 in all (paper §4.3, MODEL.md §9).
+  // dummies, 2730 in all (paper §4.3, docs/model.md §9).
   const auto s = sph::generate_specimen({0.070, 0.140, std::nullopt}, 2e-3, 4);
   EXPECT_EQ(s.domain_count, 2450);
   EXPECT_EQ(s.positions.cols(), 2730);

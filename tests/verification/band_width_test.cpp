@@ -1,4 +1,4 @@
-// Band width (MODEL.md §7): the Gaussian fit recovers a known profile, and kernel sampling of a
+// Band width (docs/model.md §7): the Gaussian fit recovers a known profile, and kernel sampling of a
 // particle field that is a Gaussian band recovers its FWHM to the smoothing the kernel adds.
 #include <gtest/gtest.h>
 
@@ -50,7 +50,7 @@ TEST(BandWidth, NoPeakNoBand) {
   EXPECT_FALSE(fit_gaussian(s, f).found);
 }
 
-// A constant baseline (diffuse plastic strain around the band) widens the plain fit of MODEL.md §7;
+// A constant baseline (diffuse plastic strain around the band) widens the plain fit of docs/model.md §7;
 // the fit with a baseline term recovers the band, also under seeded noise.
 TEST(BandWidth, FitWithABaselineRecoversTheBandOverDiffuseStrain) {
   std::vector<double> s, f;

@@ -1,4 +1,4 @@
-// Kernel moments (MODEL.md §3, Eq. 40): adaptive quadrature against the exact polynomial
+// Kernel moments (docs/model.md §3, Eq. 40): adaptive quadrature against the exact polynomial
 // integrals, lattice sums against an independent evaluation, and their continuum limits.
 #include <gtest/gtest.h>
 

@@ -45,7 +45,7 @@ TEST(PointDriver, PlaneStrainHoldsLateralStressAndElasticModulus) {
 }
 
 TEST(PointDriver, TuffeauCrushingSoftensThenCompactionHardens) {
-  // MODEL.md §2: |p_c| falls while d grows, and rises again by compaction once d saturates.
+  // docs/model.md §2: |p_c| falls while d grows, and rises again by compaction once d saturates.
   const auto c = plane_strain("tuffeau", -4e6, -0.08, 1600);
   const auto& p = c.model.parameters;
   const auto records = run(c);

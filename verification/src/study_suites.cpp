@@ -1,6 +1,6 @@
 // The studies that run the solvers: SPH against FEM, the paper's resolution and length-scale
 // studies of Bentheim, the open readings of the model, and the speed–accuracy trade-off. The
-// paper's figures are those of ../shared/reference/paper_results.toml, quoted where used.
+// paper's figures are those of docs/model.md §8 (by group name), quoted where used.
 #include <cmath>
 #include <map>
 

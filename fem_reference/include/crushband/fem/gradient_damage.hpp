@@ -1,5 +1,5 @@
 #pragma once
-// The FEM reference (MODEL.md §5): quasi-static plane strain with the implicit gradient model
+// The FEM reference (docs/model.md §5): quasi-static plane strain with the implicit gradient model
 // ε̄ − l²∇²ε̄ = ε_eq in Ω, ∇ε̄·n = 0 on Γ, solved monolithically for (u, ε̄) with deal.II.
 // deal.II stays behind this header.
 #include <filesystem>
@@ -69,7 +69,7 @@ class GradientDamageSolver {
   // Energy the iterate dissipates beyond the committed state: platen and confinement work minus
   // the change of stored elastic energy [J/m]. Zero in elastic steps, loading or unloading.
   double step_dissipation() const;
-  void commit();  // the converged iterate becomes the history (MODEL.md: only converged steps)
+  void commit();  // the converged iterate becomes the history (docs/model.md §5: only converged steps)
   void reject();  // back to the committed solution
 
   Measures measures() const;

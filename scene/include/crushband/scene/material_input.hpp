@@ -15,7 +15,7 @@ struct DamageSettings {
   NonlocalModel model = NonlocalModel::integral;
   std::optional<double> length;               // l [m]
   std::optional<double> length_over_spacing;  // l/Δ
-  bool normalise = true;                      // Eq. 31 divided by Σ W V (MODEL.md §3)
+  bool normalise = true;                      // Eq. 31 divided by Σ W V (docs/model.md §3)
 };
 
 struct MaterialModel {

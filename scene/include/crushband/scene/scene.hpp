@@ -45,7 +45,7 @@ struct SphSettings {
   double density_scale = 1.0;  // mass/density multiplier (time scaling)
   double output_interval = 0.0;  // γ_a between snapshots
   double viscosity_alpha = 0.2, viscosity_beta = 0.4;  // Monaghan α_π, β_π
-  bool kernel_correction = false;  // gradient correction at free surfaces (MODEL.md §3)
+  bool kernel_correction = false;  // gradient correction at free surfaces (docs/model.md §3)
 };
 
 enum class PathControl { displacement, dissipation, neck };
@@ -92,7 +92,7 @@ bool in_notch(const Notch& n, double inward, double y, double mid);
 std::vector<double> preconsolidation_field(const Scene& scene, std::size_t n);
 
 // l² of the gradient model: from damage.l or damage.l_over_delta × spacing, by default
-// A2 = 5h²/36 of the 2D Wendland kernel (MODEL.md §3), so SPH and FEM share one length.
+// A2 = 5h²/36 of the 2D Wendland kernel (docs/model.md §3), so SPH and FEM share one length.
 double gradient_length_squared(const DamageSettings& d, double spacing, double h);
 
 }  // namespace crushband::scene

@@ -1,5 +1,5 @@
 #pragma once
-// Continuum tangent and localisation analysis: MODEL.md §6 (Eqs. 43–46).
+// Continuum tangent and localisation analysis: docs/model.md §6 (Eqs. 43–46).
 #include <vector>
 
 #include "crushband/material/material_point.hpp"

@@ -1,5 +1,5 @@
 #pragma once
-// Modified Cam-Clay with crushing-coupled hardening: MODEL.md §2.
+// Modified Cam-Clay with crushing-coupled hardening: docs/model.md §2.
 #include "crushband/material/parameters.hpp"
 #include "crushband/material/tensor.hpp"
 

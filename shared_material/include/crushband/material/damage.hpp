@@ -1,5 +1,5 @@
 #pragma once
-// Damage, equivalent strain and degradation: MODEL.md §1.
+// Damage, equivalent strain and degradation: docs/model.md §1.
 #include "crushband/material/parameters.hpp"
 #include "crushband/material/tensor.hpp"
 

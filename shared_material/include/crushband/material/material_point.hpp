@@ -1,5 +1,5 @@
 #pragma once
-// The one material-point update that every solver calls (MODEL.md §2, last item):
+// The one material-point update that every solver calls (docs/model.md §2, last item):
 // (state_n, ε_n+1, ε̄_eq,n+1) → (state_n+1, σ, tangent).
 #include "crushband/material/parameters.hpp"
 #include "crushband/material/tensor.hpp"
@@ -21,13 +21,13 @@ struct State {
   bool damage_growing = false;               // the last update raised κ
 };
 
-// σ0 = σ_c·1, εᵉ0 = Cᵉ⁻¹:σ0, ε = 0, κ = κ0 (MODEL.md §0); pc0 may differ per point.
+// σ0 = σ_c·1, εᵉ0 = Cᵉ⁻¹:σ0, ε = 0, κ = κ0 (docs/model.md §0); pc0 may differ per point.
 State initial_state(const Parameters& p, double confining, double pc0);
 inline State initial_state(const Parameters& p, double confining) {
   return initial_state(p, confining, p.pc0);
 }
 
-// The strain tensor that feeds ε_eq under damage.driver and strain_reference (MODEL.md §1).
+// The strain tensor that feeds ε_eq under damage.driver and strain_reference (docs/model.md §1).
 Tensor2 damage_driving_strain(const ModelOptions& o, const State& state_n, const Tensor2& strain_new);
 // The local ε_eq a solver averages into ε̄_eq for this step.
 double local_equivalent_strain(const Parameters& p, const ModelOptions& o, const State& state_n,

@@ -1,6 +1,6 @@
 #pragma once
-// Material constants (MODEL.md §8 key names) and the switches that select which parts of the
-// model a run computes (MODEL.md §1).
+// Material constants (docs/model.md §8 key names) and the switches that select which parts of the
+// model a run computes (docs/model.md §1).
 #include <string_view>
 
 namespace crushband::material {
@@ -26,7 +26,7 @@ struct Parameters {
 double bulk_modulus(const Parameters& p);   // K0 = E/(3(1 − 2ν))
 double shear_modulus(const Parameters& p);  // μ0 = E/(2(1 + ν))
 double hardening_coefficient(const Parameters& p);  // ϑ = (1 + e)/(λ − κ̃), Eq. 17
-double wave_speed(const Parameters& p);     // c_s = √(E/ρ0), MODEL.md §3
+double wave_speed(const Parameters& p);     // c_s = √(E/ρ0), docs/model.md §3
 
 enum class DamageDriver { plastic, total, gated };
 enum class StrainReference { initial, stress_free };

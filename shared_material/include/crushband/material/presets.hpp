@@ -1,5 +1,5 @@
 #pragma once
-// The paper's three rocks (MODEL.md §8).
+// The paper's three rocks (docs/model.md §8).
 #include <optional>
 #include <span>
 #include <string_view>

@@ -1,5 +1,5 @@
 #pragma once
-// Wendland C2 kernel (Eq. 25) with support radius 2h, in 2D and 3D (MODEL.md §3).
+// Wendland C2 kernel (Eq. 25) with support radius 2h, in 2D and 3D (docs/model.md §3).
 #include <Eigen/Core>
 #include <cmath>
 #include <numbers>

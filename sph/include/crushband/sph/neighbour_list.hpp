@@ -1,7 +1,7 @@
 #pragma once
 // Verlet neighbour list in compressed rows, found through the cell-linked list with radius
 // 2h + skin. Every SPH operator loops over it; it is rebuilt only when a particle has moved more
-// than half the skin since the last build (MODEL.md §3), and rebuilding reuses its storage.
+// than half the skin since the last build (docs/model.md §3), and rebuilding reuses its storage.
 // W_ij and ∇_iW_ij are evaluated once per step for every pair and shared by all operators.
 #include <Eigen/Core>
 #include <algorithm>

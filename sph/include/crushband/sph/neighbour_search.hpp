@@ -1,5 +1,5 @@
 #pragma once
-// Cell-linked list (MODEL.md §3): cells of edge ≥ the search radius, particles sorted by cell
+// Cell-linked list (docs/model.md §3): cells of edge ≥ the search radius, particles sorted by cell
 // (counting sort, no allocation once the arrays have grown), pairs found in the 3^dim
 // surrounding cells. Rebuilt by the caller when a particle has moved more than half the skin.
 #include <Eigen/Core>

@@ -1,5 +1,5 @@
 #pragma once
-// Nonlocal equivalent strain over domain particles (MODEL.md §3): the integral form (Eq. 31,
+// Nonlocal equivalent strain over domain particles (docs/model.md §3): the integral form (Eq. 31,
 // normalised or raw) and the Morris Laplacian behind the gradient form (Eq. 33), from the kernel
 // values the neighbour list holds for this step. Both sum over
 // the domain particles only, which imposes the homogeneous Neumann condition at free surfaces.

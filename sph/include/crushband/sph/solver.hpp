@@ -1,6 +1,6 @@
 #pragma once
-// The SPH solver of the plane-strain biaxial test (MODEL.md §3–4): one class whose step() runs
-// the phases of MODEL.md §3 in order. Particle data are kept as one array per quantity, domain
+// The SPH solver of the plane-strain biaxial test (docs/model.md §3–4): one class whose step() runs
+// the phases of docs/model.md §3 in order. Particle data are kept as one array per quantity, domain
 // particles first, then the dummy platen particles. Per metre of out-of-plane thickness.
 #include <Eigen/Core>
 #include <filesystem>

@@ -1,5 +1,5 @@
 #pragma once
-// Lattice particles of a plane-strain specimen (MODEL.md §3): a square lattice of spacing Δ,
+// Lattice particles of a plane-strain specimen (docs/model.md §3): a square lattice of spacing Δ,
 // centred on x = 0 with the bottom face at y = 0, the V-notches cut out, and dummy platen layers
 // filling the kernel support below and above.
 #include <Eigen/Core>

@@ -1,5 +1,5 @@
 #pragma once
-// Band width (MODEL.md §7): ε_acc^p sampled along a vertical line across a horizontal band by
+// Band width (docs/model.md §7): ε_acc^p sampled along a vertical line across a horizontal band by
 // kernel interpolation, a Gaussian a·exp(−(s − s0)²/(2σ²)) fitted to it, w = 2√(2 ln 2)·σ.
 #include <filesystem>
 #include <span>
@@ -28,7 +28,7 @@ std::vector<double> sample_vertical_line(std::span<const double> x, std::span<co
 
 struct BandSection {
   double x = 0.0;
-  GaussianFit fit;            // MODEL.md §7
+  GaussianFit fit;            // docs/model.md §7
   GaussianFit with_baseline;  // the same profile fitted with a constant baseline
 };
 

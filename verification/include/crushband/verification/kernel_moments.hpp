@@ -1,5 +1,5 @@
 #pragma once
-// Moments of the Wendland C2 kernel (MODEL.md §3, Eq. 40): continuous ones by adaptive
+// Moments of the Wendland C2 kernel (docs/model.md §3, Eq. 40): continuous ones by adaptive
 // Gauss–Kronrod quadrature in Cartesian coordinates, and the discrete lattice sums an SPH
 // particle set actually evaluates.
 #include <vector>

@@ -1,5 +1,5 @@
 #pragma once
-// Convergence of the Morris Laplacian (MODEL.md §3, the operator of the gradient form, Eq. 33)
+// Convergence of the Morris Laplacian (docs/model.md §3, the operator of the gradient form, Eq. 33)
 // on smooth fields, with the three regimes of its truncation error (Quinlan, Basa & Lastiwka
 // 2006, Int. J. Numer. Meth. Eng. 66; Fatehi & Manzari 2011, Comput. Math. Appl. 61):
 // at fixed k_h on a lattice the error stalls at a discrete floor set by the lattice sums; at

@@ -2,7 +2,7 @@
 // Solver runs of the studies (resolution, length scale, readings, trade-off, SPH against FEM):
 // a shipped scene with overrides, run once into <runs>/<tag> and reused while its scene text is
 // unchanged, so a study that was stopped continues where it was. And the measures the studies
-// score a run by: band widths (MODEL.md §7), the strain of the first band and the pattern.
+// score a run by: band widths (docs/model.md §7), the strain of the first band and the pattern.
 #include <filesystem>
 #include <span>
 #include <string>
