@@ -291,7 +291,7 @@ SuiteReport bandwidth_suite(const SuiteOptions& o) {
   r.lines.push_back("Gaussian FWHM fit on synthetic profiles (sigma 0.25-2 mm, samples every 0.125 mm, seed 20261214): "
                     "largest relative error " + number(worst_clean, 2) + " without noise, " + number(worst_noisy, 2) +
                     " with 1-5 % noise");
-  r.lines.push_back("with a baseline of 20 % of the peak: plain fit (docs/model.md §7) off by up to " +
+  r.lines.push_back("with a baseline of 20 % of the peak: plain fit (docs/model.md section 7) off by up to " +
                     number(worst_baseline_plain, 2) + ", fit with a baseline term off by up to " + number(worst_baseline_fit, 2) +
                     " (crushband bandwidth prints both)");
   r.files = {dir / "synthetic_profiles.csv"};
