@@ -97,10 +97,11 @@ OutputSettings read_output(TableReader t) {
 // The run name names the output folder, so it must be one plain file name.
 std::string read_name(TableReader& root, const std::filesystem::path& file) {
   const std::string name = root.has("name") ? root.string("name") : file.stem().string();
-  const bool plain = !name.empty() && name != "." && name != ".." &&
-                     std::none_of(name.begin(), name.end(), [](unsigned char c) { return c == '/' || c == '\\' || c < 0x20; });
+  auto separator = [](unsigned char c) { return c == '/' || c == '\\' || c < 0x20; };
+  const bool plain = !name.empty() && name != "." && name != ".." && std::none_of(name.begin(), name.end(), separator);
   if (!plain)
-    root.fail("name", "\"" + name + "\"", "must be a plain file name (not empty, no '/', '\\' or control characters, not '.' or '..')");
+    root.fail("name", "\"" + name + "\"",
+              "must be a plain file name (not empty, no '/', '\\' or control characters, not '.' or '..')");
   return name;
 }
 
@@ -113,17 +114,22 @@ std::string with_unit(double x, const char* unit) {
 double physical_memory_bytes() { return double(sysconf(_SC_PHYS_PAGES)) * double(sysconf(_SC_PAGESIZE)); }
 
 // Refuses a discretisation too coarse to mean anything or too large for this machine, before any
-// solver allocates. `cells` are the particles or elements, `bytes` the estimated memory.
-void check_size(TableReader& t, std::string_view key, double value, double across, double count, double bytes,
-                const char* what) {
+// solver allocates.
+struct Extent {
+  double across, min_across;  // points (particles or elements) across the specimen
+  double count, bytes;        // particles or dofs in all, and their memory
+  const char *across_unit, *count_unit;
+};
+
+void check_size(TableReader& t, std::string_view key, double value, const Extent& e) {
   const std::string v = with_unit(value, "m");
-  if (!(across >= min_points_across))
-    t.fail(key, v, "gives " + with_unit(across, what) + " across the specimen; at least " +
-                       with_unit(min_points_across, "") + "are needed");
+  if (!(e.across >= e.min_across))
+    t.fail(key, v, "gives " + with_unit(e.across, e.across_unit) + " across the specimen; at least " +
+                       with_unit(e.min_across, "") + "are needed");
   const double ram = max_memory_fraction * physical_memory_bytes();
-  if (!(count <= max_discretisation_size) || !(bytes <= ram))
-    t.fail(key, v, "gives about " + with_unit(count, what) + " and " + with_unit(bytes * 1e-9, "GB") +
-                       " of memory; the limits are " + with_unit(max_discretisation_size, what) + " and " +
+  if (!(e.count <= max_discretisation_size) || !(e.bytes <= ram))
+    t.fail(key, v, "gives about " + with_unit(e.count, e.count_unit) + " and " + with_unit(e.bytes * 1e-9, "GB") +
+                       " of memory; the limits are " + with_unit(max_discretisation_size, e.count_unit) + " and " +
                        with_unit(ram * 1e-9, "GB") + " (90 % of this machine's memory)");
 }
 
@@ -135,7 +141,7 @@ void check_sph_size(TableReader root, const Scene& s) {
   // Measured: 2.3 kB per particle at k_h = 1.5 (the neighbour lists grow as k_h²).
   const double bytes = particles * 2.5e3 * (sph.kh / 1.5) * (sph.kh / 1.5);
   TableReader t = root.table("sph");
-  check_size(t, "delta", sph.spacing, across, particles, bytes, "particles");
+  check_size(t, "delta", sph.spacing, {across, min_particles_across, particles, bytes, "particles", "particles"});
 }
 
 void check_fem_size(TableReader root, const Scene& s) {
@@ -148,7 +154,8 @@ void check_fem_size(TableReader root, const Scene& s) {
   // Measured: 5.4 kB per dof with UMFPACK at 1e5 dofs (Q2/Q1); the factor grows with the mesh.
   const double dofs = cells * per_cell, bytes = dofs * 8e3;
   TableReader t = root.table("fem");
-  check_size(t, "element_size", f.element_size, std::min(g.width, g.height) / f.element_size, dofs, bytes, "dofs");
+  const double across = std::min(g.width, g.height) / f.element_size;
+  check_size(t, "element_size", f.element_size, {across, min_elements_across, dofs, bytes, "elements", "dofs"});
 }
 
 }  // namespace

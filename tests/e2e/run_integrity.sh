@@ -91,7 +91,7 @@ else
 fi
 
 # --- Size and value guards -----------------------------------------------------------------------
-expect "geometry.width = 1e300" 2 "particles and inf GB" "$exe" run "$scene" --set geometry.width=1e300 --steps 1
+expect "geometry.width = 1e300" 2 "e+305 particles" "$exe" run "$scene" --set geometry.width=1e300 --steps 1
 expect "sph.delta = 1.0 (one particle)" 2 "at least 10 are needed" "$exe" run "$scene" --set sph.delta=1.0 --steps 1
 expect "sph.delta = 1e-7 (refused before allocating)" 2 "GB of memory" \
   timeout 20 "$exe" run "$scene" --set sph.delta=1e-7 --steps 1

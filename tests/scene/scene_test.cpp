@@ -108,3 +108,41 @@ TEST(Scene, OverridesApplyBeforeValidationAndAreRecorded) {
   EXPECT_NE(error("damage.model=gradient").find("not TOML"), std::string::npos);
   EXPECT_NE(error("name.x=1").find("not a table"), std::string::npos);
 }
+
+// A scene too coarse to mean anything, or too large for the machine, is refused before any
+// solver allocates; the estimate is in the message. The limits bite at the values below.
+TEST(Scene, DiscretisationsBeyondTheLimitsAreRefusedWithTheirEstimate) {
+  auto has = [](const std::string& m, const std::string& part) {
+    EXPECT_NE(m.find(part), std::string::npos) << "'" << part << "' not in: " << m;
+  };
+  EXPECT_NO_THROW(load_scene(write(base + "[sph]\ndelta = 1e-3\n")));  // 10 across: the smallest allowed
+  has(error_of(base + "[sph]\ndelta = 1.1e-3\n"), "key 'sph.delta' = 0.0011 m: gives 9.09 particles across");
+  has(error_of(base + "[sph]\ndelta = 1.0\n"), "at least 10 are needed");
+  has(error_of(base + "[sph]\ndelta = 1e-7\n"), "gives about 2e+10 particles");
+  // 1e300 m overflowed the particle count to a 72-particle specimen.
+  has(error_of("[geometry]\nwidth = 1e300\nheight = 0.02\n" + base.substr(base.find("[material]")) +
+               "[sph]\ndelta = 1e-3\n"),
+      "e+304 particles");
+  EXPECT_NO_THROW(load_scene(write(base + "[fem]\nelement_size = 2.5e-3\n")));  // 4 elements across
+  has(error_of(base + "[fem]\nelement_size = 3e-3\n"), "fem.element_size' = 0.003 m: gives 3.33 elements across");
+  has(error_of(base + "[fem]\nelement_size = 1e-6\n"), "dofs and");
+}
+
+TEST(Scene, TheNameIsAPlainFileName) {
+  for (const char* bad : {"../../../x", "a/b", "", "..", "a\\\\b"})
+    EXPECT_NE(error_of("name = \"" + std::string(bad) + "\"\n" + base + "[sph]\ndelta = 1e-3\n").find("plain file name"),
+              std::string::npos)
+        << bad;
+  EXPECT_EQ(load_scene(write("name = \"run_1.b\"\n" + base + "[sph]\ndelta = 1e-3\n")).name, "run_1.b");
+}
+
+TEST(Scene, AnOverrideWithALineBreakIsRefused) {
+  const fs::path file = write(base + "[sph]\ndelta = 1e-3\n");
+  const std::vector<std::string> sets = {"sph.C0=0.1\n[x]"};
+  try {
+    load_scene(file, sets);
+    ADD_FAILURE() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("may not contain a line break"), std::string::npos) << e.what();
+  }
+}

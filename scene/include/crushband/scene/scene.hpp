@@ -81,7 +81,8 @@ struct Scene {
 
 // Limits checked before any solver allocates: particles (SPH) or elements (FEM) across the
 // narrower side of the specimen, particles or dofs in all, and the estimated memory.
-inline constexpr double min_points_across = 10.0;
+inline constexpr double min_particles_across = 10.0;
+inline constexpr double min_elements_across = 4.0;
 inline constexpr double max_discretisation_size = 2e7;
 inline constexpr double max_memory_fraction = 0.9;
 
