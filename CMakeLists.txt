@@ -10,12 +10,17 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+# Off by default so that a plain Release build runs on any x86-64; the release preset turns it on.
+option(CRUSHBAND_NATIVE "Release builds for this machine's CPU (-march=native)" OFF)
 
 # Aggregates with default member initialisers are filled in part on purpose (plot series, settings).
 add_compile_options(-Wall -Wextra -Wpedantic -Wno-missing-field-initializers)
 if(CMAKE_BUILD_TYPE STREQUAL "Release")
   add_compile_options(-O3)
-  add_compile_options(-march=native)
+  if(CRUSHBAND_NATIVE)
+    set(CRUSHBAND_ARCH_FLAGS -march=native)  # also required of programs using the package
+    add_compile_options(${CRUSHBAND_ARCH_FLAGS})
+  endif()
   # GCC 12 reports false maybe-uninitialized warnings inside Eigen's AVX-512 intrinsics.
   add_compile_options(-Wno-maybe-uninitialized)
 endif()
@@ -35,6 +40,9 @@ find_package(MPI REQUIRED COMPONENTS C)
 find_package(deal.II 9.4 REQUIRED HINTS /usr/share/cmake/deal.II)
 include(${DEAL_II_TARGET_CONFIG})  # the imported targets deal.ii / deal.ii.g with their dependencies
 
+include(cmake/package.cmake)
+add_subdirectory(version)
+
 add_subdirectory(shared_material)
 add_subdirectory(io)
 add_subdirectory(scene)
@@ -42,6 +50,7 @@ add_subdirectory(sph)
 add_subdirectory(fem_reference)
 add_subdirectory(verification)
 add_subdirectory(apps)
+crushband_install_package()
 
 include(CTest)
 if(BUILD_TESTING)

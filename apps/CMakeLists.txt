@@ -1,3 +1,3 @@
 add_executable(crushband crushband.cpp)
-target_link_libraries(crushband PRIVATE verification fem_reference CLI11::CLI11)
-target_compile_definitions(crushband PRIVATE CRUSHBAND_VERSION="${PROJECT_VERSION}")
+target_link_libraries(crushband PRIVATE verification fem_reference version CLI11::CLI11)
+install(TARGETS crushband RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

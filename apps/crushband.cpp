@@ -14,13 +14,16 @@
 #include "crushband/verification/compare.hpp"
 #include "crushband/verification/material_point_driver.hpp"
 #include "crushband/verification/suites.hpp"
+#include "crushband/version.hpp"
 
 namespace fs = std::filesystem;
 using namespace crushband;
 
 int main(int argc, char** argv) {
   CLI::App app{"crushband: compaction bands in porous rock (SPH and FEM with nonlocal damage)"};
-  app.set_version_flag("--version", std::string(CRUSHBAND_VERSION));
+  // Recorded in every output, so that a result names the commit that made it.
+  const std::string build = std::string(crushband::version()) + " (commit " + std::string(crushband::commit()) + ")";
+  app.set_version_flag("--version", build);
   app.require_subcommand(1);
 
   fs::path point_file, point_out, point_plot;
@@ -108,7 +111,7 @@ int main(int argc, char** argv) {
                            : !s.output.directory.empty() ? s.output.directory
                                                      : fs::path("out") / s.name;
       const bool figures = s.output.figures && !run_no_figures;
-      const auto r = sph::run(s, {out, resume, run_steps, figures, CRUSHBAND_VERSION});
+      const auto r = sph::run(s, {out, resume, run_steps, figures, build});
       std::cout << (r.interrupted ? "interrupted" : "finished") << ": " << s.name << ", " << r.domain_particles
                 << " specimen + " << r.particles - r.domain_particles << " platen particles, " << r.steps
                 << " steps to gamma_a = " << 100.0 * r.final_strain << " %, " << r.wall_seconds << " s\n"
@@ -126,7 +129,7 @@ int main(int argc, char** argv) {
                            : !s.output.directory.empty() ? s.output.directory / "fem"
                                                          : fs::path("out") / (s.name + "_fem");
       const bool figures = s.output.figures && !fem_no_figures;
-      const auto r = fem::run(s, {out, figures, CRUSHBAND_VERSION, fem_threads, fem_verbose});
+      const auto r = fem::run(s, {out, figures, build, fem_threads, fem_verbose});
       std::cout << (r.stopped ? "stopped" : "finished") << ": " << s.name << " (FEM), " << r.cells << " cells, " << r.dofs
                 << " dofs, " << r.steps << " load steps (" << r.cuts << " cuts), " << r.newton_iterations
                 << " Newton iterations, gamma_a = " << 100.0 * r.final_strain << " %, " << r.wall_seconds << " s\n"
@@ -142,7 +145,7 @@ int main(int argc, char** argv) {
       if (verify_final_strain > 0.0) verify_options.final_strain = verify_final_strain;
       if (verify_speed_scale > 0.0) verify_options.speed_scale = verify_speed_scale;
       verify_options.figures = !verify_no_figures;
-      verify_options.version = CRUSHBAND_VERSION;
+      verify_options.version = build;
       const auto report = verification::run_suite(verify_suite, verify_options);
       std::cout << "verify " << verify_suite << ":\n";
       for (const auto& line : report.lines) std::cout << "  " << line << "\n";

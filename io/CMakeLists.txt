@@ -6,6 +6,6 @@ add_library(io
   src/particle_snapshots.cpp
   src/pvd.cpp)
 add_library(crushband::io ALIAS io)
-target_include_directories(io PUBLIC include)
+crushband_package_library(io)
 # HDF5 stays private: only io/ knows file formats. Its headers include mpi.h.
 target_link_libraries(io PRIVATE HDF5::HDF5 MPI::MPI_C)

@@ -4,5 +4,5 @@ add_library(scene
   src/point_case.cpp
   src/scene.cpp)
 add_library(crushband::scene ALIAS scene)
-target_include_directories(scene PUBLIC include)
+crushband_package_library(scene)
 target_link_libraries(scene PUBLIC shared_material tomlplusplus::tomlplusplus)

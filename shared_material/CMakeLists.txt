@@ -7,5 +7,5 @@ add_library(shared_material
   src/material_point.cpp
   src/bifurcation.cpp)
 add_library(crushband::shared_material ALIAS shared_material)
-target_include_directories(shared_material PUBLIC include)
+crushband_package_library(shared_material)
 target_link_libraries(shared_material PUBLIC Eigen3::Eigen)

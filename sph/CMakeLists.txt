@@ -4,5 +4,5 @@ add_library(sph
   src/solver.cpp
   src/run.cpp)
 add_library(crushband::sph ALIAS sph)
-target_include_directories(sph PUBLIC include)
+crushband_package_library(sph)
 target_link_libraries(sph PUBLIC scene io shared_material Eigen3::Eigen OpenMP::OpenMP_CXX)

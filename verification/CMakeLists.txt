@@ -9,5 +9,5 @@ add_library(verification
   src/suites.cpp
   src/study_suites.cpp)
 add_library(crushband::verification ALIAS verification)
-target_include_directories(verification PUBLIC include)
+crushband_package_library(verification)
 target_link_libraries(verification PUBLIC sph fem_reference scene io shared_material PRIVATE Boost::headers)
