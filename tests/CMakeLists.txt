@@ -34,6 +34,11 @@ add_test(NAME e2e.point_cases
                  ${PROJECT_SOURCE_DIR}/cases/point)
 set_tests_properties(e2e.point_cases PROPERTIES LABELS e2e TIMEOUT 300)
 
+add_test(NAME e2e.install
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/install.sh ${CMAKE_COMMAND} ${PROJECT_BINARY_DIR}
+                 ${CMAKE_CURRENT_SOURCE_DIR}/install ${CMAKE_CXX_COMPILER} ${PROJECT_VERSION})
+set_tests_properties(e2e.install PROPERTIES LABELS e2e TIMEOUT 120)
+
 crushband_test(sph_tests sph/kernel_test.cpp sph/neighbour_search_test.cpp sph/specimen_test.cpp sph/nonlocal_test.cpp
   sph/solver_test.cpp)
 target_link_libraries(sph_tests PRIVATE sph Boost::headers)
@@ -52,8 +57,3 @@ set_tests_properties(long.default_scene PROPERTIES LABELS long TIMEOUT 3600)
 add_test(NAME e2e.fem_run
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/fem_run.sh $<TARGET_FILE:crushband> ${PROJECT_SOURCE_DIR}/cases)
 set_tests_properties(e2e.fem_run PROPERTIES LABELS e2e TIMEOUT 300)
-
-add_test(NAME e2e.install
-         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/install.sh ${CMAKE_COMMAND} ${PROJECT_BINARY_DIR}
-                 ${CMAKE_CURRENT_SOURCE_DIR}/install ${CMAKE_CXX_COMPILER} ${PROJECT_VERSION})
-set_tests_properties(e2e.install PROPERTIES LABELS e2e TIMEOUT 120)
