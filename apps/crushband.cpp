@@ -5,6 +5,7 @@
 
 #include "crushband/fem/gradient_damage.hpp"
 #include "crushband/io/gnuplot.hpp"
+#include "crushband/io/interrupt.hpp"
 #include "crushband/scene/input.hpp"
 #include "crushband/scene/point_case.hpp"
 #include "crushband/scene/scene.hpp"
@@ -56,15 +57,16 @@ int main(int argc, char** argv) {
   bench->add_option("--steps", bench_steps, "timed steps per thread count")->check(CLI::PositiveNumber);
   bench->add_option("--set", overrides, set_help);
 
-  fs::path fem_file, fem_out;
+  fs::path fem_file, fem_out, fem_resume;
   bool fem_no_figures = false;
   int fem_threads = 0;
   auto* fem = app.add_subcommand("fem", "Run the deal.II gradient-damage reference on a scene's [fem] section");
-  fem->add_option("SCENE", fem_file, "scene file (TOML)")->required();
-  fem->add_option("--out", fem_out, "output directory (default out/<scene name>_fem)");
+  fem->add_option("SCENE", fem_file, "scene file (TOML)");
+  auto* fem_out_option = fem->add_option("--out", fem_out, "output directory (default out/<scene name>_fem)");
+  fem->add_option("--resume", fem_resume, "continue the interrupted run in this directory")->excludes(fem_out_option);
   fem->add_option("--threads", fem_threads, "assembly threads (default: all)");
   fem->add_flag("--no-figures", fem_no_figures, "skip the gnuplot figures");
-  fem->add_option("--set", overrides, set_help);
+  fem->add_option("--set", overrides, set_help)->excludes("--resume");
   bool fem_verbose = false;
   fem->add_flag("--verbose", fem_verbose, "print the Newton residuals (u, nonlocal) of every load step");
 
@@ -121,19 +123,27 @@ int main(int argc, char** argv) {
         return 130;
       }
     } else if (*fem) {
-      const auto s = scene::load_scene(fem_file, overrides);
-      const fs::path out = !fem_out.empty()               ? fem_out
+      if (fem_file.empty() == fem_resume.empty()) throw scene::InputError("fem: give either SCENE or --resume DIR");
+      const bool resume = !fem_resume.empty();
+      const auto s = resume ? scene::load_scene(fem_resume / "scene.toml") : scene::load_scene(fem_file, overrides);
+      const fs::path out = resume                        ? fem_resume
+                           : !fem_out.empty()            ? fem_out
                            : !s.output.directory.empty() ? s.output.directory / "fem"
                                                          : fs::path("out") / (s.name + "_fem");
       const bool figures = s.output.figures && !fem_no_figures;
-      const auto r = fem::run(s, {out, figures, CRUSHBAND_VERSION, fem_threads, fem_verbose});
-      std::cout << (r.stopped ? "stopped" : "finished") << ": " << s.name << " (FEM), " << r.cells << " cells, " << r.dofs
-                << " dofs, " << r.steps << " load steps (" << r.cuts << " cuts), " << r.newton_iterations
-                << " Newton iterations, gamma_a = " << 100.0 * r.final_strain << " %, " << r.wall_seconds << " s\n"
+      const auto r = fem::run(s, {out, figures, CRUSHBAND_VERSION, fem_threads, fem_verbose, resume});
+      std::cout << (r.interrupted ? "interrupted" : r.stopped ? "stopped" : "finished") << ": " << s.name << " (FEM), "
+                << r.cells << " cells, " << r.dofs << " dofs, " << r.steps << " load steps (" << r.cuts << " cuts), "
+                << r.newton_iterations << " Newton iterations, gamma_a = " << 100.0 * r.final_strain << " %, "
+                << r.wall_seconds << " s\n"
                 << "peak q_d = " << r.peak_differential_stress * 1e-6 << " MPa at gamma_a = " << 100.0 * r.strain_at_peak
                 << " %\n"
-                << "wrote " << out.string() << "/{curve.csv, solution.pvd, solution_*.vtu, final_cells.csv"
+                << "wrote " << out.string() << "/{curve.csv, solution.pvd, solution_*.vtu, final_cells.csv, checkpoint"
                 << (figures ? ", force_strain.png, final_state.png" : "") << "}\n";
+      if (r.interrupted) {
+        std::cout << "continue with: crushband fem --resume " << out.string() << "\n";
+        return io::exit_code_of_signal(r.signal_number);
+      }
       if (r.stopped) {
         std::cerr << "crushband: FEM stopped: " << r.diagnostic << " (the curve is kept)\n";
         return 5;

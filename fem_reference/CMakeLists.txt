@@ -3,7 +3,8 @@
 # its -std=c++17 -g -O2 on our C++20 Release flags).
 add_library(fem_reference
   src/gradient_damage.cpp
-  src/run.cpp)
+  src/run.cpp
+  src/checkpoint.cpp)
 add_library(crushband::fem_reference ALIAS fem_reference)
 target_include_directories(fem_reference PUBLIC include)
 target_include_directories(fem_reference SYSTEM PRIVATE ${DEAL_II_INCLUDE_DIRS})

@@ -28,13 +28,30 @@
 #include <deal.II/numerics/data_out.h>
 #include <deal.II/numerics/vector_tools.h>
 
+#include <boost/archive/binary_iarchive.hpp>
+#include <boost/archive/binary_oarchive.hpp>
+#include <boost/serialization/array_wrapper.hpp>
+#include <boost/serialization/vector.hpp>
 #include <cmath>
 #include <fstream>
 #include <set>
+#include <sstream>
+#include <stdexcept>
 
 #include "crushband/material/damage.hpp"
 #include "crushband/material/material_point.hpp"
 #include "crushband/scene/input.hpp"
+
+// A quadrature point's history for the checkpoint: every member, bit for bit (binary archive).
+namespace boost::serialization {
+template <class Archive>
+void serialize(Archive& archive, crushband::material::State& s, const unsigned /*version*/) {
+  for (auto* t : {&s.strain, &s.elastic_strain, &s.plastic_strain, &s.stress, &s.initial_elastic_strain})
+    archive & make_array(t->data(), std::size_t(t->size()));
+  archive & s.kappa & s.damage & s.pc & s.plastic_volumetric_strain & s.accumulated_plastic_strain & s.plastic &
+      s.damage_growing;
+}
+}  // namespace boost::serialization
 
 namespace crushband::fem {
 
@@ -818,6 +835,35 @@ void GradientDamageSolver::reject() {
   impl_->solution = impl_->committed_solution;
   impl_->iterate = impl_->history;
   impl_->top_displacement = impl_->committed_top_displacement;
+}
+
+std::string GradientDamageSolver::committed_state() const {
+  const Impl& m = *impl_;
+  std::ostringstream bytes;
+  {
+    boost::archive::binary_oarchive archive(bytes);
+    archive << m.committed_solution << m.committed_full_residual << m.committed_top_displacement << m.history;
+  }
+  return bytes.str();
+}
+
+void GradientDamageSolver::restore_committed_state(const std::string& archive_bytes) {
+  Impl& m = *impl_;
+  std::istringstream bytes(archive_bytes);
+  boost::archive::binary_iarchive archive(bytes);
+  Vector<double> solution, full_residual;
+  double top_displacement = 0.0;
+  std::vector<material::State> history;
+  archive >> solution >> full_residual >> top_displacement >> history;
+  if (solution.size() != m.dof_handler.n_dofs() || full_residual.size() != m.dof_handler.n_dofs() ||
+      history.size() != m.history.size())
+    throw std::invalid_argument("a state of " + std::to_string(solution.size()) + " dofs and " +
+                                std::to_string(history.size()) + " quadrature points for a mesh of " +
+                                std::to_string(m.dof_handler.n_dofs()) + " and " + std::to_string(m.history.size()));
+  m.committed_solution = m.solution = solution;
+  m.committed_full_residual = full_residual;
+  m.committed_top_displacement = m.top_displacement = top_displacement;
+  m.history = m.iterate = history;
 }
 
 Measures GradientDamageSolver::measures() const {

@@ -439,7 +439,8 @@ TEST(Fem, DissipationControlFollowsThePeerlingsBarPastItsPeak) {
     GradientDamageSolver solver(s, {.stiffness_scale = weak, .mesh_distortion = 0.0});
     double peak = 0.0, lowest_after_peak = INFINITY;
     int most_iterations_past_peak = 0;
-    const fem::LoadPathResult path = fem::follow_load_path(solver, s, -3e-4, [&](const fem::NewtonReport& r, double, double) {
+    fem::LoadPathState state = fem::load_path_start(solver, s);
+    const fem::LoadPathResult path = fem::follow_load_path(solver, s, -3e-4, state, [&](const fem::NewtonReport& r, double, double) {
       const double force = solver.measures().axial_force;
       if (force >= peak) peak = force;
       else {
@@ -450,7 +451,7 @@ TEST(Fem, DissipationControlFollowsThePeerlingsBarPastItsPeak) {
     });
     std::printf("%s: peak %.5f, lowest force past it %.4f, at most %d Newton iterations there, %ld steps, %s\n",
                 control == scene::PathControl::dissipation ? "dissipation" : "displacement", peak, lowest_after_peak,
-                most_iterations_past_peak, path.steps, path.diagnostic.c_str());
+                most_iterations_past_peak, state.steps, path.diagnostic.c_str());
     return std::tuple{peak, lowest_after_peak, most_iterations_past_peak};
   };
   const auto [peak_u, low_u, its_u] = run(scene::PathControl::displacement);

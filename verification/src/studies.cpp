@@ -41,6 +41,11 @@ void read_summary(CaseResult& r) {
   r.max_quasi_static = v("max_quasi_static"), r.stopped = v("stopped") != 0.0;
 }
 
+// A run folder is reused only when its run finished: summary.csv is written after the run
+// returns, never for an interrupted one (which leaves curve.csv and, for the FEM, a checkpoint).
+// The one place that decides it.
+bool run_finished(const fs::path& dir) { return fs::exists(dir / "summary.csv"); }
+
 // Runs of one case under different study settings live side by side.
 std::string settings_suffix(const StudyCase& c, const SuiteOptions& o) {
   std::ostringstream s;
@@ -79,12 +84,15 @@ CaseResult run_case(const StudyCase& c, const SuiteOptions& o) {
   CaseResult r;
   r.study = c;
   r.dir = (o.runs.empty() ? fs::path("out/runs") : o.runs) / (c.tag + settings_suffix(c, o));
-  r.reused = fs::exists(r.dir / "summary.csv") && text_of(r.dir / "scene.toml") == s.text;
+  const bool same_scene = fs::exists(r.dir / "scene.toml") && text_of(r.dir / "scene.toml") == s.text;
+  r.reused = same_scene && run_finished(r.dir);
   if (r.reused) read_summary(r);
   else {
-    fs::remove_all(r.dir);
+    // An FEM run stopped short of its summary continues from its checkpoint.
+    const bool resume = c.fem && same_scene && fs::exists(r.dir / "checkpoint");
+    if (!resume) fs::remove_all(r.dir);
     if (c.fem) {
-      const fem::RunSummary f = fem::run(s, {r.dir, o.figures, o.version, 0, false});
+      const fem::RunSummary f = fem::run(s, {r.dir, o.figures, o.version, 0, false, resume});
       if (f.interrupted) throw StudyInterrupted("interrupted in " + r.dir.string());
       r.wall_seconds = f.wall_seconds, r.peak = f.peak_differential_stress, r.strain_at_peak = f.strain_at_peak;
       r.final_strain = f.final_strain, r.steps = f.steps, r.size = long(f.dofs), r.stopped = f.stopped;

@@ -71,6 +71,11 @@ class GradientDamageSolver {
   double step_dissipation() const;
   void commit();  // the converged iterate becomes the history (MODEL.md: only converged steps)
   void reject();  // back to the committed solution
+  // The committed state (solution, reactions, quadrature-point history) as a boost archive, and
+  // back into a solver of the same scene; restoring one of another mesh throws
+  // std::invalid_argument.
+  std::string committed_state() const;
+  void restore_committed_state(const std::string& archive);
 
   Measures measures() const;
   double nonlocal_strain_at(double x, double y) const;  // ε̄ (ε_eq for local models)
@@ -91,18 +96,35 @@ class GradientDamageSolver {
   std::unique_ptr<Impl> impl_;
 };
 
+// Where a load path stands between two committed steps: with the solver's committed state, all
+// that continuing it needs.
+struct LoadPathState {
+  double strain = 0.0;     // γ_a of the committed state
+  double step_size = 0.0;  // the next displacement step
+  double dt = 0.0;         // of the viscous regularisation, kept by the path controls
+  // Once damage grows, [fem] control may take over from the platen displacement with an
+  // increment per step (released energy or neck shortening).
+  scene::PathControl mode = scene::PathControl::displacement;
+  double increment = 0.0, first_increment = 0.0;
+  int easy_steps = 0;  // consecutive steps of ≤ 4 Newton iterations
+  long steps = 0, newton_iterations = 0, cuts = 0;
+};
+
+// The start of a path from the solver's committed state: a step of [fem] initial_step.
+LoadPathState load_path_start(const GradientDamageSolver& solver, const scene::Scene& scene);
+
 struct LoadPathResult {
   bool completed = false;
-  long steps = 0, newton_iterations = 0, cuts = 0;
-  double reached = 0.0;    // γ_a of the last converged step
   std::string diagnostic;  // why it stopped short
 };
 
-// Drives the top platen from the committed state to γ_a = target (negative: tension) in load
-// steps of [fem] initial_step, halved on a Newton failure down to min_step, grown by 1.5 after
-// three easy steps (≤ 4 iterations). on_step(report, γ_a, Δγ_a) runs after every converged step;
-// returning false stops the path there (Ctrl-C).
+// Drives the top platen from `state` to γ_a = target (negative: tension) in load steps of [fem]
+// initial_step, halved on a Newton failure down to min_step, grown by 1.5 after three easy steps
+// (≤ 4 iterations), updating `state` step by step. on_step(report, γ_a, Δγ_a) runs after every
+// converged step, with `state` ready for the next one; returning false stops the path there
+// (Ctrl-C).
 LoadPathResult follow_load_path(GradientDamageSolver& solver, const scene::Scene& scene, double target,
+                                LoadPathState& state,
                                 const std::function<bool(const NewtonReport&, double, double)>& on_step,
                                 bool verbose = false);
 
@@ -115,6 +137,7 @@ struct RunOptions {
   std::string version;
   int threads = 0;       // 0: all
   bool verbose = false;  // the Newton residual history of every load step on stderr
+  bool resume = false;   // continue from out/checkpoint (see checkpoint.hpp)
 };
 
 struct RunSummary {
@@ -123,12 +146,15 @@ struct RunSummary {
   double wall_seconds = 0.0, final_strain = 0.0;
   double peak_differential_stress = 0.0, strain_at_peak = 0.0;
   bool stopped = false;      // at the minimum load step
-  bool interrupted = false;  // Ctrl-C: the curve and a last VTU are written
+  // Ctrl-C or SIGTERM (signal_number): the curve, a last VTU and the checkpoint are written.
+  bool interrupted = false;
+  int signal_number = 0;
   std::string diagnostic;
 };
 
 // Load steps of [fem] initial_step, halved on a Newton failure down to min_step (then the run
-// stops with a diagnostic, keeping the curve), grown by 1.5 after easy steps.
+// stops with a diagnostic, keeping the curve), grown by 1.5 after easy steps. The checkpoint is
+// written at every VTU output and at the end, finished or interrupted.
 RunSummary run(const scene::Scene& scene, const RunOptions& options);
 
 }  // namespace crushband::fem
