@@ -52,3 +52,6 @@ set_tests_properties(long.default_scene PROPERTIES LABELS long TIMEOUT 3600)
 add_test(NAME e2e.fem_run
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/fem_run.sh $<TARGET_FILE:crushband> ${PROJECT_SOURCE_DIR}/cases)
 set_tests_properties(e2e.fem_run PROPERTIES LABELS e2e TIMEOUT 300)
+add_test(NAME e2e.fem_resume
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/fem_resume.sh $<TARGET_FILE:crushband> ${PROJECT_SOURCE_DIR}/cases)
+set_tests_properties(e2e.fem_resume PROPERTIES LABELS e2e TIMEOUT 300)

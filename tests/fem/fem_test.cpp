@@ -6,13 +6,17 @@
 #include <Eigen/Dense>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <functional>
 
+#include "crushband/fem/checkpoint.hpp"
 #include "crushband/fem/gradient_damage.hpp"
 #include "crushband/material/presets.hpp"
 #include "crushband/scene/input.hpp"
 
 using namespace crushband;
+using fem::Customisation;
 using fem::GradientDamageSolver;
 
 namespace {
@@ -460,4 +464,101 @@ TEST(Fem, DissipationControlFollowsThePeerlingsBarPastItsPeak) {
   EXPECT_LT(low_d, 0.98 * peak_d);  // on the softening branch
   EXPECT_LE(its_d, 8);
   (void)low_u, (void)its_u;
+}
+
+namespace {
+
+// The Peerlings bar past its peak under the dissipation control, with the viscous regularisation
+// on (τ of the order of a step's Δt, so the Δt a path control keeps matters), stopped after
+// `stop_after` steps.
+scene::Scene viscous_softening_bar() {
+  scene::Scene s = peerlings_scene(1.0);
+  s.model.parameters.a = 0.99;
+  s.model.parameters.b = 1000.0;
+  s.fem->control = scene::PathControl::dissipation;
+  s.fem->initial_step = 1e-5;
+  s.fem->min_step = 1e-9;
+  s.fem->viscous_time = 10.0;  // one step of 1e-5 takes Δt = 10 s
+  return s;
+}
+
+Customisation weak_middle() {
+  return {.stiffness_scale = [](double, double y) { return std::abs(y - 50.0) < 5.0 ? 0.9 : 1.0; },
+          .mesh_distortion = 0.0};
+}
+
+// The axial force of every step from `state` until it has `last` steps.
+std::vector<double> forces_until(GradientDamageSolver& solver, const scene::Scene& s, fem::LoadPathState& state,
+                                 long last) {
+  std::vector<double> forces;
+  fem::follow_load_path(solver, s, -3e-4, state, [&](const fem::NewtonReport&, double, double) {
+    forces.push_back(solver.measures().axial_force);
+    return state.steps < last;
+  });
+  return forces;
+}
+
+}  // namespace
+
+// A load path written to a checkpoint and read into a new solver continues as if it had never
+// stopped: the same forces, bit for bit (the same operations on the same doubles), through the
+// hand-over to the dissipation control, which the checkpoint falls after.
+TEST(Fem, ACheckpointContinuesTheLoadPathBitForBit) {
+  const scene::Scene s = viscous_softening_bar();
+  const long stop = 16, last = 22;
+  GradientDamageSolver reference(s, weak_middle());
+  fem::LoadPathState whole = fem::load_path_start(reference, s);
+  const std::vector<double> expected = forces_until(reference, s, whole, last);
+  ASSERT_EQ(whole.steps, last);
+
+  GradientDamageSolver first(s, weak_middle());
+  fem::RunProgress progress;
+  progress.path = fem::load_path_start(first, s);
+  std::vector<double> forces = forces_until(first, s, progress.path, stop);
+  ASSERT_EQ(progress.path.mode, scene::PathControl::dissipation) << "the checkpoint falls before the hand-over";
+  const auto file = std::filesystem::temp_directory_path() / "crushband_fem_checkpoint_test";
+  fem::write_checkpoint(file, s, first, progress);
+
+  GradientDamageSolver resumed(s, weak_middle());
+  fem::RunProgress read = fem::read_checkpoint(file, s, resumed);
+  std::filesystem::remove(file);
+  EXPECT_EQ(read.path.steps, stop);
+  const std::vector<double> rest = forces_until(resumed, s, read.path, last);
+  forces.insert(forces.end(), rest.begin(), rest.end());
+  ASSERT_EQ(forces.size(), expected.size());
+  for (std::size_t k = 0; k < forces.size(); ++k) EXPECT_EQ(forces[k], expected[k]) << "step " << k + 1;
+  EXPECT_EQ(read.path.cuts, whole.cuts);
+  EXPECT_EQ(read.path.newton_iterations, whole.newton_iterations);
+}
+
+// A checkpoint with a changed byte, a truncated one and one of another scene are input errors
+// that say so.
+TEST(Fem, ACorruptedOrForeignCheckpointIsRefused) {
+  const scene::Scene s = fem_scene("bentheim", 10e-3, 20e-3, 2e-3, -50e6);
+  GradientDamageSolver solver(s);
+  const auto file = std::filesystem::temp_directory_path() / "crushband_fem_corrupted_test";
+  auto message = [&](const scene::Scene& scene) {
+    try {
+      fem::read_checkpoint(file, scene, solver);
+    } catch (const scene::InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  fem::write_checkpoint(file, s, solver, {});
+  const auto size = std::filesystem::file_size(file);
+  {
+    std::fstream f(file, std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(std::streamoff(size / 2));
+    f.put('\x5a');
+  }
+  EXPECT_NE(message(s).find("corrupted checkpoint (CRC-32 mismatch)"), std::string::npos) << message(s);
+  std::filesystem::resize_file(file, size - 8);
+  EXPECT_NE(message(s).find("corrupted checkpoint"), std::string::npos) << message(s);
+  fem::write_checkpoint(file, s, solver, {});
+  scene::Scene other = s;
+  other.text = "another scene";
+  EXPECT_NE(message(other).find("checkpoint written for another scene"), std::string::npos) << message(other);
+  EXPECT_EQ(message(s), "accepted");
+  std::filesystem::remove(file);
 }
