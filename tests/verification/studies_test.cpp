@@ -94,6 +94,30 @@ TEST(Studies, RunsAreReusedWhileTheirSceneIsUnchanged) {
   EXPECT_NEAR(shorter.final_strain, 2.5e-4, 1e-6);
 }
 
+// An FEM run folder without its summary (as an interrupted run leaves it: curve, checkpoint) is
+// not taken as finished: the study resumes it from the checkpoint (the folder is kept, a file in
+// it survives), and it ends as the uninterrupted run did.
+TEST(Studies, AnUnfinishedFemRunIsResumedNotReused) {
+  SuiteOptions o;
+  o.cases = fs::path(CRUSHBAND_SOURCE_DIR) / "cases";
+  o.runs = fs::temp_directory_path() / "crushband_studies_test" / "fem_runs";
+  o.figures = false;
+  fs::remove_all(o.runs);
+  const StudyCase c{"short_fem", "bentheim_notched.toml", {"fem.element_size=2.0e-3", "loading.final_strain=1.0e-3"},
+                    true};
+  const CaseResult first = run_case(c, o);
+  ASSERT_FALSE(first.reused);
+  ASSERT_TRUE(fs::exists(first.dir / "checkpoint"));
+  fs::remove(first.dir / "summary.csv");
+  std::ofstream(first.dir / "kept") << "a resumed run keeps its folder\n";
+  const CaseResult resumed = run_case(c, o);
+  EXPECT_FALSE(resumed.reused);
+  EXPECT_TRUE(fs::exists(first.dir / "kept")) << "rerun from scratch instead of resumed";
+  EXPECT_EQ(resumed.steps, first.steps);
+  EXPECT_EQ(resumed.peak, first.peak);
+  EXPECT_TRUE(run_case(c, o).reused);
+}
+
 TEST(Studies, AnalyticSuitesWriteTheirTablesAndUnknownSuitesAreInputErrors) {
   SuiteOptions o;
   o.out = fs::temp_directory_path() / "crushband_studies_test" / "verify";
