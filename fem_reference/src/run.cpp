@@ -115,9 +115,9 @@ LoadPathResult follow_load_path(GradientDamageSolver& solver, const scene::Scene
 
 namespace {
 
-const std::vector<std::string> curve_columns = {"step",         "axial_strain", "axial_force", "axial_stress",
-                                                "differential_stress", "von_mises_q", "bottom_force", "face_force",
-                                                "max_damage", "newton_iterations", "load_step"};
+const std::vector<std::string> curve_columns = {
+    "step",        "axial_strain", "axial_force", "axial_stress",      "differential_stress", "von_mises_q",
+    "bottom_force", "face_force",  "max_damage",  "newton_iterations", "load_step"};
 
 void write_final_outputs(const scene::Scene& scene, const GradientDamageSolver& solver, const RunOptions& o) {
   {
@@ -134,6 +134,21 @@ void write_final_outputs(const scene::Scene& scene, const GradientDamageSolver& 
                       {c, "axial_strain", "von_mises_q", "volume-averaged von Mises q", 100.0, 1e-6}}}});
   io::write_particle_maps(o.out / "final_state.png", o.out / "final_cells.csv", "x", "y",
                           {{"accumulated plastic strain ε^p_{acc}", "eps_acc_p"}, {"damage d", "damage"}}, 1e3, "[mm]");
+}
+
+RunSummary summary_of(const GradientDamageSolver& solver, const RunProgress& p, const LoadPathResult& path) {
+  RunSummary summary;
+  summary.dofs = solver.dofs();
+  summary.cells = solver.cells();
+  summary.steps = p.path.steps;
+  summary.newton_iterations = p.path.newton_iterations;
+  summary.cuts = p.path.cuts;
+  summary.diagnostic = path.diagnostic;
+  summary.peak_differential_stress = p.peak_differential_stress;
+  summary.strain_at_peak = p.strain_at_peak;
+  summary.final_strain = p.path.strain;
+  summary.wall_seconds = p.wall_seconds;
+  return summary;
 }
 
 }  // namespace
@@ -194,26 +209,16 @@ RunSummary run(const scene::Scene& scene, const RunOptions& o) {
         return !interrupt->requested();
       },
       o.verbose);
-  RunSummary summary;
-  summary.interrupted = interrupt->requested();
-  summary.signal_number = interrupt->signal_number();
+  const int signal_number = interrupt->signal_number();
   interrupt.reset();
   std::cerr << "\n";
-  const double strain = p.path.strain;
-  if (p.outputs.back().first != strain) snapshot(strain);
+  if (p.outputs.back().first != p.path.strain) snapshot(p.path.strain);
   checkpoint();
   write_final_outputs(scene, solver, o);
-  summary.dofs = solver.dofs();
-  summary.cells = solver.cells();
-  summary.steps = p.path.steps;
-  summary.newton_iterations = p.path.newton_iterations;
-  summary.cuts = p.path.cuts;
+  RunSummary summary = summary_of(solver, p, path);
+  summary.interrupted = signal_number != 0;
+  summary.signal_number = signal_number;
   summary.stopped = !path.completed && !summary.interrupted;
-  summary.diagnostic = path.diagnostic;
-  summary.peak_differential_stress = p.peak_differential_stress;
-  summary.strain_at_peak = p.strain_at_peak;
-  summary.final_strain = strain;
-  summary.wall_seconds = p.wall_seconds;
   return summary;
 }
 
