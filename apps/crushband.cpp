@@ -101,6 +101,9 @@ int main(int argc, char** argv) {
       ->check(a_folder);
   fem->add_option("--threads", fem_threads, "assembly threads (default 0: all)")->check(in(scene::Range::non_negative()));
   fem->add_flag("--no-figures", fem_no_figures, "skip the gnuplot figures");
+  bool fem_overwrite = false;
+  fem->add_flag("--overwrite", fem_overwrite, "replace the run that the output directory holds (its files are deleted first)")
+      ->excludes("--resume");
   fem->add_option("--set", overrides, set_help)->excludes("--resume");
   bool fem_verbose = false;
   fem->add_flag("--verbose", fem_verbose, "print the Newton residuals (u, nonlocal) of every load step");
@@ -172,7 +175,7 @@ int main(int argc, char** argv) {
                            : !s.output.directory.empty() ? s.output.directory / "fem"
                                                          : fs::path("out") / (s.name + "_fem");
       const bool figures = s.output.figures && !fem_no_figures;
-      const auto r = fem::run(s, {out, figures, build, fem_threads, fem_verbose, resume});
+      const auto r = fem::run(s, {out, figures, build, fem_threads, fem_verbose, resume, fem_overwrite, std::string(commit())});
       std::cout << (r.interrupted ? "interrupted" : r.stopped ? "stopped" : "finished") << ": " << s.name << " (FEM), "
                 << r.cells << " cells, " << r.dofs << " dofs, " << r.steps << " load steps (" << r.cuts << " cuts), "
                 << r.newton_iterations << " Newton iterations, gamma_a = " << 100.0 * r.final_strain << " %, "

@@ -8,6 +8,8 @@
 #include "crushband/fem/checkpoint.hpp"
 #include "crushband/fem/gradient_damage.hpp"
 #include "crushband/io/csv.hpp"
+#include "crushband/io/run_folder.hpp"
+#include "crushband/io/run_summary.hpp"
 #include "crushband/io/gnuplot.hpp"
 #include "crushband/io/interrupt.hpp"
 #include "crushband/io/pvd.hpp"
@@ -151,16 +153,14 @@ RunSummary summary_of(const GradientDamageSolver& solver, const RunProgress& p, 
   return summary;
 }
 
-}  // namespace
+using clock = std::chrono::steady_clock;
 
-RunSummary run(const scene::Scene& scene, const RunOptions& o) {
-  using clock = std::chrono::steady_clock;
+// The run in its folder: the solver, its curve, VTU series and checkpoints, load step by load step.
+RunSummary run_in_folder(const scene::Scene& scene, const RunOptions& o) {
   const auto start = clock::now();
   // From the start, so that a signal during the setup still ends in a checkpoint.
   std::optional<io::InterruptGuard> interrupt(std::in_place);
   set_threads(o.threads);
-  std::filesystem::create_directories(o.out);
-  if (!o.resume) std::ofstream(o.out / "scene.toml") << scene.text;
   GradientDamageSolver solver(scene);
   const double final_strain = scene.loading.final_strain;
   const double output_interval = scene.sph ? scene.sph->output_interval : final_strain / 20.0;
@@ -220,6 +220,42 @@ RunSummary run(const scene::Scene& scene, const RunOptions& o) {
   summary.signal_number = signal_number;
   summary.stopped = !path.completed && !summary.interrupted;
   return summary;
+}
+
+io::RunRecord record_of(io::RunRecord r, const RunSummary& s) {
+  r.steps = s.steps, r.size = long(s.dofs);
+  r.final_strain = s.final_strain;
+  r.peak_differential_stress = s.peak_differential_stress, r.strain_at_peak = s.strain_at_peak;
+  return r;
+}
+
+}  // namespace
+
+RunSummary run(const scene::Scene& scene, const RunOptions& o) {
+  const auto start = clock::now();
+  using Use = io::RunFolder::Use;
+  const io::RunFolder folder(o.out, o.resume ? Use::resume : o.overwrite ? Use::overwrite : Use::fresh);
+  if (!o.resume) io::write_text_file(o.out / "scene.toml", scene.text);
+  const io::RunRecord record = io::start_run_record(o.out,
+                                                    {.solver = "fem",
+                                                     .scene_name = scene.name,
+                                                     .scene_file = scene.file.string(),
+                                                     .version = o.version,
+                                                     .commit = o.commit,
+                                                     .target_strain = scene.loading.final_strain},
+                                                    o.resume);
+  auto seconds = [&] { return std::chrono::duration<double>(clock::now() - start).count(); };
+  RunSummary s;
+  try {
+    s = run_in_folder(scene, o);
+  } catch (const std::exception& e) {
+    io::end_run_record_after_error(o.out, record, "failed", e, seconds());
+    throw;
+  }
+  const std::string status = s.interrupted ? "interrupted" : s.stopped ? "stopped" : "finished";
+  const std::string reason = s.interrupted ? "signal " + std::to_string(s.signal_number) : s.diagnostic;
+  io::end_run_record(o.out, record_of(record, s), status, reason, seconds());
+  return s;
 }
 
 }  // namespace crushband::fem

@@ -43,6 +43,29 @@ void write_run_record(const std::filesystem::path& file, const RunRecord& record
   write_text_file(file, j.dump(2) + "\n");
 }
 
+RunRecord start_run_record(const std::filesystem::path& dir, RunRecord identity, bool resume) {
+  const std::filesystem::path file = dir / "summary.json";
+  if (resume && std::filesystem::exists(file)) identity.wall_seconds = read_run_record(file).wall_seconds;
+  identity.status = "running", identity.reason.clear();
+  write_run_record(file, identity);
+  return identity;
+}
+
+void end_run_record(const std::filesystem::path& dir, RunRecord r, const std::string& status, const std::string& reason,
+                    double seconds) {
+  r.status = status, r.reason = reason;
+  r.wall_seconds += seconds;
+  write_run_record(dir / "summary.json", r);
+}
+
+void end_run_record_after_error(const std::filesystem::path& dir, const RunRecord& r, const std::string& status,
+                                const std::exception& error, double seconds) {
+  try {
+    end_run_record(dir, r, status, error.what(), seconds);
+  } catch (const std::exception&) {  // the error that stopped the run is the one to report
+  }
+}
+
 RunRecord read_run_record(const std::filesystem::path& file) {
   std::ifstream in(file);
   if (!in) throw FormatError(file.string() + ": no run summary");

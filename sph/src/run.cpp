@@ -211,26 +211,13 @@ void run_in_folder(const scene::Scene& scene, const RunOptions& o, RunSummary& s
   summary.wall_seconds = std::chrono::duration<double>(clock::now() - start).count();
 }
 
-io::RunRecord started_record(const scene::Scene& scene, const RunOptions& o) {
-  io::RunRecord r;
-  // A resumed run adds this invocation's wall time to the earlier ones'.
-  if (o.resume && std::filesystem::exists(o.out / "summary.json")) r = io::read_run_record(o.out / "summary.json");
-  r.solver = "sph", r.scene_name = scene.name, r.scene_file = scene.file.string();
-  r.version = o.version, r.commit = o.commit;
-  r.status = "running", r.reason.clear();
-  r.target_strain = scene.loading.final_strain;
-  return r;
-}
-
-void write_ended_record(const std::filesystem::path& dir, io::RunRecord r, const RunSummary& s,
-                        const std::string& status, const std::string& reason, double seconds) {
-  r.status = status, r.reason = reason;
-  r.wall_seconds += seconds;
+// summary.json's fields from the summary so far (partial when the run failed).
+io::RunRecord record_of(io::RunRecord r, const RunSummary& s) {
   r.steps = s.steps, r.size = s.particles;
   r.final_strain = s.final_strain;
   r.peak_differential_stress = s.peak_differential_stress, r.strain_at_peak = s.strain_at_peak;
   r.max_ekin_over_wext = s.max_quasi_static;
-  io::write_run_record(dir / "summary.json", r);
+  return r;
 }
 
 }  // namespace
@@ -240,25 +227,28 @@ RunSummary run(const scene::Scene& scene, const RunOptions& o) {
   using Use = io::RunFolder::Use;
   const io::RunFolder folder(o.out, o.resume ? Use::resume : o.overwrite ? Use::overwrite : Use::fresh);
   if (!o.resume) io::write_text_file(o.out / "scene.toml", scene.text);
-  const io::RunRecord record = started_record(scene, o);
-  io::write_run_record(o.out / "summary.json", record);
+  const io::RunRecord record = io::start_run_record(o.out,
+                                                    {.solver = "sph",
+                                                     .scene_name = scene.name,
+                                                     .scene_file = scene.file.string(),
+                                                     .version = o.version,
+                                                     .commit = o.commit,
+                                                     .target_strain = scene.loading.final_strain},
+                                                    o.resume);
   RunSummary summary;
   auto seconds = [&] { return std::chrono::duration<double>(clock::now() - start).count(); };
   try {
     run_in_folder(scene, o, summary);
   } catch (const std::exception& e) {
     const bool unstable = dynamic_cast<const Instability*>(&e) != nullptr;
-    try {  // a full disk may refuse this too; the error that stopped the run is what matters
-      write_ended_record(o.out, record, summary, unstable ? "unstable" : "failed", e.what(), seconds());
-    } catch (const std::exception&) {
-    }
+    io::end_run_record_after_error(o.out, record_of(record, summary), unstable ? "unstable" : "failed", e, seconds());
     throw;
   }
   const std::string status = summary.interrupted ? "interrupted" : summary.reached_end ? "finished" : "step_limit";
   const std::string reason = summary.interrupted ? "signal " + std::to_string(summary.stop_signal)
                              : summary.reached_end ? ""
                                                    : "stopped after " + std::to_string(o.max_steps) + " steps (--steps)";
-  write_ended_record(o.out, record, summary, status, reason, seconds());
+  io::end_run_record(o.out, record_of(record, summary), status, reason, seconds());
   return summary;
 }
 

@@ -88,8 +88,8 @@ CaseResult run_case(const StudyCase& c, const SuiteOptions& o) {
   r.reused = same_scene && run_finished(r.dir);
   if (r.reused) read_summary(r);
   else {
-    // An FEM run stopped short of its summary continues from its checkpoint.
-    const bool resume = c.fem && same_scene && fs::exists(r.dir / "checkpoint");
+    // A run stopped short of its summary (Ctrl-C, SIGTERM, a crash) continues from its checkpoint.
+    const bool resume = same_scene && fs::exists(r.dir / (c.fem ? "checkpoint" : "checkpoint.h5"));
     if (!resume) fs::remove_all(r.dir);
     if (c.fem) {
       const fem::RunSummary f = fem::run(s, {r.dir, o.figures, o.version, 0, false, resume});
@@ -97,7 +97,7 @@ CaseResult run_case(const StudyCase& c, const SuiteOptions& o) {
       r.wall_seconds = f.wall_seconds, r.peak = f.peak_differential_stress, r.strain_at_peak = f.strain_at_peak;
       r.final_strain = f.final_strain, r.steps = f.steps, r.size = long(f.dofs), r.stopped = f.stopped;
     } else {
-      const sph::RunSummary p = sph::run(s, {r.dir, false, -1, o.figures, o.version});
+      const sph::RunSummary p = sph::run(s, {r.dir, resume, -1, o.figures, o.version});
       if (p.interrupted) throw StudyInterrupted("interrupted in " + r.dir.string());
       r.wall_seconds = p.wall_seconds, r.peak = p.peak_differential_stress, r.strain_at_peak = p.strain_at_peak;
       r.final_strain = p.final_strain, r.steps = p.steps, r.size = p.domain_particles;

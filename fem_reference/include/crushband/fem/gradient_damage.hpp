@@ -138,6 +138,8 @@ struct RunOptions {
   int threads = 0;       // 0: all
   bool verbose = false;  // the Newton residual history of every load step on stderr
   bool resume = false;   // continue from out/checkpoint (see checkpoint.hpp)
+  bool overwrite = false;  // clear a folder that holds an earlier run (never one that holds other files)
+  std::string commit;      // git commit of the build, in summary.json
 };
 
 struct RunSummary {

@@ -2,6 +2,7 @@
 // summary.json: what a run folder holds and how its run ended, for scripts and the study cache
 // (docs/outputs.md). Written when the run starts (status "running": a run killed outright keeps
 // that) and again when it ends, each time whole (a temporary file renamed over the old one).
+#include <exception>
 #include <filesystem>
 #include <string>
 
@@ -28,6 +29,17 @@ struct RunRecord {
 void write_run_record(const std::filesystem::path& file, const RunRecord& record);
 // Throws FormatError when the file is missing, not JSON or lacks a field.
 RunRecord read_run_record(const std::filesystem::path& file);
+
+// summary.json as a run starts, from the run's identity (solver, scene, version, commit, target):
+// status "running"; a resumed run keeps its earlier wall time, to which the end adds.
+RunRecord start_run_record(const std::filesystem::path& dir, RunRecord identity, bool resume);
+// summary.json as the run ends, with its measures already in `r`; `seconds` of this invocation.
+void end_run_record(const std::filesystem::path& dir, RunRecord r, const std::string& status, const std::string& reason,
+                    double seconds);
+// The same when the run ends with an error, which is what the caller must report: a record that
+// cannot be written then (the disk that is full) is left as it was.
+void end_run_record_after_error(const std::filesystem::path& dir, const RunRecord& r, const std::string& status,
+                                const std::exception& error, double seconds);
 
 // A small text file (a run's scene.toml) written whole or not at all: WriteError naming the file.
 void write_text_file(const std::filesystem::path& file, const std::string& text);
