@@ -888,6 +888,8 @@ std::vector<CellSample> GradientDamageSolver::cell_samples() const {
     CellSample c;
     c.x = cell->center()[0];
     c.y = cell->center()[1];
+    c.width = cell->extent_in_direction(0);
+    c.height = cell->extent_in_direction(1);
     c.accumulated_plastic_strain = m.cell_average(cell, [](const material::State& s) { return s.accumulated_plastic_strain; });
     c.damage = m.cell_average(cell, [](const material::State& s) { return s.damage; });
     c.pc = m.cell_average(cell, [](const material::State& s) { return s.pc; });

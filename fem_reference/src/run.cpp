@@ -101,6 +101,24 @@ LoadPathResult follow_load_path(GradientDamageSolver& solver, const scene::Scene
   return out;
 }
 
+namespace {
+// The curve, and the cells' values at the end drawn as the cells themselves (filled rectangles).
+void write_figures(const std::filesystem::path& dir, const scene::Scene& scene, double strain) {
+  const std::string name = io::plain_text(scene.name);
+  const auto c = dir / "curve.csv";
+  io::write_figure(dir / "force_strain.png",
+                   {{name + " (FEM): differential stress against axial strain", "axial strain γ_a [%]", "stress [MPa]", "",
+                     {{c, "axial_strain", "differential_stress", "q_d = σ_c − F/W", 100.0, 1e-6},
+                      {c, "axial_strain", "von_mises_q", "volume-averaged von Mises q", 100.0, 1e-6}}}});
+  char at[48];
+  std::snprintf(at, sizeof at, " (FEM) at γ_a = %.2f %%", 100.0 * strain);
+  const io::MapData cells{dir / "final_cells.csv", "x", "y", 0.0, "width", "height"};
+  io::write_maps(dir / "final_state.png", {name + at,
+                                           {{cells, "accumulated plastic strain ε^p_{acc}", "eps_acc_p", 1.0, 0.0, {}},
+                                            {cells, "damage d", "damage", 1.0, 0.0, 1.0}}});
+}
+}  // namespace
+
 RunSummary run(const scene::Scene& scene, const RunOptions& o) {
   using clock = std::chrono::steady_clock;
   const auto start = clock::now();
@@ -164,21 +182,11 @@ RunSummary run(const scene::Scene& scene, const RunOptions& o) {
   std::cerr << "\n";
   if (outputs.back().first != strain) snapshot(strain);
   {
-    io::CsvWriter cells(o.out / "final_cells.csv", {"x", "y", "eps_acc_p", "damage", "pc", "kappa"});
-    for (const CellSample& c : solver.cell_samples()) cells.row({c.x, c.y, c.accumulated_plastic_strain, c.damage, c.pc, c.kappa});
+    io::CsvWriter cells(o.out / "final_cells.csv", {"x", "y", "width", "height", "eps_acc_p", "damage", "pc", "kappa"});
+    for (const CellSample& c : solver.cell_samples())
+      cells.row({c.x, c.y, c.width, c.height, c.accumulated_plastic_strain, c.damage, c.pc, c.kappa});
   }
-  if (o.figures) {
-    const std::string name = io::plain_text(scene.name);
-    const auto c = o.out / "curve.csv";
-    io::write_figure(o.out / "force_strain.png",
-                        {{name + " (FEM): differential stress against axial strain", "axial strain γ_a [%]",
-                          "stress [MPa]", "",
-                          {{c, "axial_strain", "differential_stress", "q_d = σ_c − F/W", 100.0, 1e-6},
-                           {c, "axial_strain", "von_mises_q", "volume-averaged von Mises q", 100.0, 1e-6}}}});
-    io::write_particle_maps(o.out / "final_state.png", o.out / "final_cells.csv", "x", "y",
-                               {{"accumulated plastic strain ε^p_{acc}", "eps_acc_p"}, {"damage d", "damage"}}, 1e3,
-                               "[mm]");
-  }
+  if (o.figures) write_figures(o.out, scene, strain);
   summary.final_strain = strain;
   summary.wall_seconds = std::chrono::duration<double>(clock::now() - start).count();
   return summary;

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -12,6 +13,7 @@
 
 #include "crushband/io/csv.hpp"
 #include "crushband/io/gnuplot.hpp"
+#include "crushband/io/hdf5.hpp"
 #include "crushband/io/interrupt.hpp"
 #include "crushband/io/particle_snapshots.hpp"
 #include "crushband/sph/solver.hpp"
@@ -81,8 +83,54 @@ void write_final_particles(const std::filesystem::path& file, const Solver& s) {
              p.state[i].kappa});
 }
 
-void write_figures(const std::filesystem::path& dir, const std::string& run) {
-  const std::string name = io::plain_text(run);
+std::string strain_text(double strain) {
+  char text[48];
+  std::snprintf(text, sizeof text, "γ_a = %.2f %%", 100.0 * strain);
+  return text;
+}
+
+// The snapshots of particles.h5 that show the band forming: five evenly spaced in the run (the
+// last among them), leaving out the unloaded first one when there are others.
+std::vector<std::string> band_snapshot_groups(const io::Hdf5File& h5) {
+  const std::vector<std::string> names = h5.children("/snapshots");
+  constexpr std::size_t panels = 5;
+  std::vector<std::string> picked;
+  for (std::size_t k = names.size() > 1 ? 1 : 0; k <= panels; ++k) {
+    const std::string& name = names[std::size_t(std::lround(double(k * (names.size() - 1)) / double(panels)))];
+    if (picked.empty() || picked.back() != "/snapshots/" + name) picked.push_back("/snapshots/" + name);
+  }
+  return picked;
+}
+
+// bands.png: ε^p_acc of the specimen at the snapshots of band_snapshot_groups, on one colour
+// range so that its growth shows; the tables drawn go to figures_data/.
+void write_band_series(const std::filesystem::path& dir, const std::string& name, double spacing) {
+  const io::Hdf5File h5(dir / "particles.h5", io::Hdf5File::Mode::read);
+  const auto curve = io::read_csv(dir / "curve.csv");
+  const std::vector<double>& steps = curve.at("step");
+  std::filesystem::create_directories(dir / "figures_data");
+  io::MapFigure figure{name + " (SPH): accumulated plastic strain ε^p_{acc} as the band forms", {}, true};
+  figure.width = 1500, figure.height = 680;
+  for (const std::string& group : band_snapshot_groups(h5)) {
+    const long step = std::stol(h5.read_attribute(group, "step"));
+    const std::filesystem::path csv = dir / "figures_data" / ("bands_step_" + std::to_string(step) + ".csv");
+    {
+      io::CsvWriter table(csv, {"x", "y", "eps_acc_p"});
+      const std::vector<double> x = h5.read(group + "/position"), plastic = h5.read(group + "/eps_acc_p"),
+                                kind = h5.read(group + "/kind");
+      for (std::size_t i = 0; i < kind.size(); ++i)
+        if (kind[i] == double(ParticleKind::domain)) table.row({x[2 * i], x[2 * i + 1], plastic[i]});
+    }
+    const auto row = std::find(steps.begin(), steps.end(), double(step));
+    const std::string title = row == steps.end() ? "step " + std::to_string(step)
+                                                 : strain_text(curve.at("axial_strain")[std::size_t(row - steps.begin())]);
+    figure.panels.push_back({{csv, "x", "y", spacing}, title, "eps_acc_p", 1.0, 0.0, {}});
+  }
+  io::write_maps(dir / "bands.png", figure);
+}
+
+void write_figures(const std::filesystem::path& dir, const scene::Scene& scene, double strain) {
+  const std::string name = io::plain_text(scene.name);
   const std::filesystem::path curve = dir / "curve.csv";
   io::write_figure(dir / "force_strain.png",
                       {{name + ": differential stress against axial strain", "axial strain γ_a [%]", "stress [MPa]",
@@ -90,9 +138,12 @@ void write_figures(const std::filesystem::path& dir, const std::string& run) {
                         {{curve, "axial_strain", "differential_stress", "q_d = σ_c − F/W", 100.0, 1e-6},
                          {curve, "axial_strain", "von_mises_q", "particle-averaged von Mises q", 100.0, 1e-6},
                          {curve, "axial_strain", "ekin_over_wext", "E_{kin}/W_{ext}", 100.0, 1.0, true}}}});
-  io::write_particle_maps(dir / "final_state.png", dir / "final_particles.csv", "x", "y",
-                             {{"accumulated plastic strain ε^p_{acc}", "eps_acc_p"}, {"damage d", "damage"}}, 1e3,
-                             "[mm]");
+  const io::MapData particles{dir / "final_particles.csv", "x", "y", scene.sph->spacing};
+  io::write_maps(dir / "final_state.png",
+                 {name + " (SPH) at " + strain_text(strain),
+                  {{particles, "accumulated plastic strain ε^p_{acc}", "eps_acc_p", 1.0, 0.0, {}},
+                   {particles, "damage d", "damage", 1.0, 0.0, 1.0}}});
+  write_band_series(dir, name, scene.sph->spacing);
 }
 
 std::string duration(double seconds) {
@@ -102,6 +153,40 @@ std::string duration(double seconds) {
   else std::snprintf(text, sizeof text, "%ldm%02lds", s / 60, s % 60);
   return text;
 }
+
+// The progress of this invocation (its steps, and the time they leave) on stderr: on a terminal
+// one line rewritten in place each second; in a log file a plain line every 30 s and one at the
+// end, never a '\r'.
+class ProgressLine {
+ public:
+  ProgressLine(long first_step, long planned_steps)
+      : terminal_(isatty(STDERR_FILENO)), first_step_(first_step), planned_(planned_steps) {}
+  void update(const Solver& s) {
+    if (clock::now() - last_ > std::chrono::seconds(terminal_ ? 1 : 30)) print(s);
+  }
+  // The last line (where the run stopped), and a line end on a terminal.
+  void finish(const Solver& s) {
+    if (s.step_count() > first_step_) print(s);
+    if (terminal_) std::cerr << "\n" << std::flush;
+  }
+
+ private:
+  using clock = std::chrono::steady_clock;
+  void print(const Solver& s) {
+    last_ = clock::now();
+    const long done = s.step_count() - first_step_;
+    const double rate = double(done) / std::chrono::duration<double>(last_ - start_).count();
+    const Measures m = s.measures();
+    char line[200];
+    std::snprintf(line, sizeof line, "step %ld/%ld  γ_a %.4f %%  F %.4g N/m  Ekin/Wext %.2e  remaining %s", done,
+                  planned_, 100.0 * m.axial_strain, m.axial_force, m.quasi_static,
+                  duration(double(planned_ - done) / rate).c_str());
+    std::cerr << (terminal_ ? "\r" : "") << line << (terminal_ ? "   " : "\n") << std::flush;
+  }
+  bool terminal_;
+  long first_step_, planned_;
+  clock::time_point start_ = clock::now(), last_ = start_;
+};
 
 }  // namespace
 
@@ -156,9 +241,9 @@ RunSummary run(const scene::Scene& scene, const RunOptions& o) {
   };
 
   std::optional<io::InterruptGuard> interrupt(std::in_place);
-  const bool terminal = isatty(STDERR_FILENO);
-  auto last_progress = clock::now();
   const long first_step = solver.step_count();
+  ProgressLine progress(first_step, o.max_steps < 0 ? solver.steps_to_finish()
+                                                    : std::min(o.max_steps, solver.steps_to_finish()));
   try {
     while (!solver.finished() && (o.max_steps < 0 || solver.step_count() - first_step < o.max_steps)) {
       solver.step();
@@ -169,30 +254,19 @@ RunSummary run(const scene::Scene& scene, const RunOptions& o) {
         summary.interrupted = true;
         break;
       }
-      const auto now = clock::now();
-      if (now - last_progress > std::chrono::seconds(terminal ? 1 : 30)) {
-        last_progress = now;
-        const double elapsed = std::chrono::duration<double>(now - start).count();
-        const double rate = double(n - first_step) / elapsed;
-        const Measures m = solver.measures();
-        char line[200];
-        std::snprintf(line, sizeof line, "step %ld/%ld  γ_a %.4f %%  F %.4g N/m  Ekin/Wext %.2e  remaining %s", n,
-                      total, 100.0 * m.axial_strain, m.axial_force, m.quasi_static,
-                      duration(double(total - n) / rate).c_str());
-        std::cerr << (terminal ? "\r" : "") << line << (terminal ? "   " : "\n") << std::flush;
-      }
+      progress.update(solver);
     }
   } catch (const Instability&) {
     // Keep the state that went unstable for diagnosis; the checkpoint stays at the last good output.
     fields.write(snapshots, solver);
-    if (terminal) std::cerr << "\n";
+    progress.finish(solver);
     throw;
   }
   interrupt.reset();
-  if (terminal) std::cerr << "\n";
+  progress.finish(solver);
   record(true);
   write_final_particles(o.out / "final_particles.csv", solver);
-  if (o.figures) write_figures(o.out, scene.name);
+  if (o.figures) write_figures(o.out, scene, solver.measures().axial_strain);
   summary.steps = solver.step_count();
   summary.final_strain = solver.measures().axial_strain;
   summary.wall_seconds = std::chrono::duration<double>(clock::now() - start).count();

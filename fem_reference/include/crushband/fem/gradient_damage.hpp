@@ -29,7 +29,8 @@ struct Measures {
 
 // The state of one cell (averaged over its quadrature points) at its centre.
 struct CellSample {
-  double x = 0.0, y = 0.0, accumulated_plastic_strain = 0.0, damage = 0.0, pc = 0.0, kappa = 0.0;
+  double x = 0.0, y = 0.0, width = 0.0, height = 0.0;  // centre and extent in x and y
+  double accumulated_plastic_strain = 0.0, damage = 0.0, pc = 0.0, kappa = 0.0;
 };
 
 struct NewtonReport {
