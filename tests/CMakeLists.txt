@@ -14,6 +14,9 @@ crushband_test(shared_material_tests
   shared_material/extremes_test.cpp)
 target_link_libraries(shared_material_tests PRIVATE shared_material Boost::headers)
 
+crushband_test(io_tests io/gnuplot_test.cpp)
+target_link_libraries(io_tests PRIVATE io)
+
 crushband_test(scene_tests scene/input_validation_test.cpp scene/scene_test.cpp)
 target_compile_definitions(scene_tests PRIVATE CRUSHBAND_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(scene_tests PRIVATE scene)

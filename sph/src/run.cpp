@@ -89,15 +89,32 @@ std::string strain_text(double strain) {
   return text;
 }
 
-// The snapshots of particles.h5 that show the band forming: five evenly spaced in the run (the
-// last among them), leaving out the unloaded first one when there are others.
+// The snapshots of particles.h5 that show the band forming: those nearest to five evenly spaced
+// steps after the last snapshot without plastic strain (after the unloaded first one when only
+// the last has any), the last among them.
 std::vector<std::string> band_snapshot_groups(const io::Hdf5File& h5) {
-  const std::vector<std::string> names = h5.children("/snapshots");
-  constexpr std::size_t panels = 5;
+  std::vector<std::string> groups;
+  std::vector<double> steps;
+  for (const std::string& name : h5.children("/snapshots")) {
+    groups.push_back("/snapshots/" + name);
+    steps.push_back(std::stod(h5.read_attribute(groups.back(), "step")));
+  }
+  auto plastic = [&](std::size_t i) {
+    const std::vector<double> e = h5.read(groups[i] + "/eps_acc_p");
+    return std::any_of(e.begin(), e.end(), [](double v) { return v > 0.0; });
+  };
+  std::size_t before = 0;  // the last snapshot without plastic strain
+  for (std::size_t i = 1; i + 1 < groups.size() && !plastic(i); ++i) before = i;
+  if (before + 2 == groups.size()) before = 0;
+  constexpr int panels = 5;
   std::vector<std::string> picked;
-  for (std::size_t k = names.size() > 1 ? 1 : 0; k <= panels; ++k) {
-    const std::string& name = names[std::size_t(std::lround(double(k * (names.size() - 1)) / double(panels)))];
-    if (picked.empty() || picked.back() != "/snapshots/" + name) picked.push_back("/snapshots/" + name);
+  for (int k = 1; k <= panels; ++k) {
+    const double target = steps[before] + (steps.back() - steps[before]) * k / panels;
+    const auto nearest = std::min_element(steps.begin(), steps.end(), [&](double a, double b) {
+      return std::abs(a - target) < std::abs(b - target);
+    });
+    const std::string& group = groups[std::size_t(nearest - steps.begin())];
+    if (picked.empty() || picked.back() != group) picked.push_back(group);
   }
   return picked;
 }

@@ -1,14 +1,21 @@
 #!/usr/bin/env bash
 # End-to-end: `crushband fem` on a coarse, short version of the default scene writes the curve,
-# the VTU series with its pvd index, the cell table and the figures; bad [fem] values exit 2.
+# the VTU series with its pvd index, the cell table and the figures (PNG + PDF, redrawn by their
+# scripts from another folder); bad [fem] values exit 2.
 set -euo pipefail
 exe=$1 cases=$2 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
 sed -e 's/^element_size = 0.5e-3 .*/element_size = 2.0e-3/' -e 's/^final_strain = 0.018 .*/final_strain = 0.002/' \
   "$cases/bentheim_notched.toml" > "$out/coarse.toml"
-"$exe" fem "$out/coarse.toml" --out "$out/fem" > "$out/fem.log" 2>&1
-for f in curve.csv solution.pvd solution_0.vtu final_cells.csv force_strain.png final_state.png; do
+(cd "$out" && "$exe" fem coarse.toml --out fem > fem.log 2>&1)
+for f in curve.csv solution.pvd solution_0.vtu final_cells.csv force_strain.png final_state.png \
+  force_strain.pdf final_state.pdf; do
   [ -s "$out/fem/$f" ] || { echo "no $f"; cat "$out/fem.log"; exit 1; }
+done
+for fig in force_strain final_state; do
+  rm "$out/fem/$fig.png" "$out/fem/$fig.pdf"
+  (cd /tmp && gnuplot "$out/fem/$fig.gp") || { echo "$fig.gp fails when run from /tmp"; exit 1; }
+  for ext in png pdf; do [ -s "$out/fem/$fig.$ext" ] || { echo "$fig.gp run from /tmp wrote no $fig.$ext"; exit 1; }; done
 done
 rows=$(($(wc -l < "$out/fem/curve.csv") - 1))
 [ "$rows" -ge 2 ] || { echo "curve has $rows rows"; exit 1; }

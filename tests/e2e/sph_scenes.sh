@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # End-to-end: `crushband run` on every shipped scene (a short run of each) writes the curve,
-# snapshots (HDF5 + XDMF) and, for the default scene, the figures; an interrupted run resumes
+# snapshots (HDF5 + XDMF) and, for the default scene, the figures (PNG + PDF, with scripts that
+# redraw them from any folder) and a clean progress log; an interrupted run resumes
 # to the same state as an uninterrupted one; Ctrl-C leaves a checkpoint; bad scenes exit 2
 # naming the file and key.
 set -euo pipefail
@@ -11,7 +12,8 @@ for f in "$cases"/*.toml; do
   name=$(basename "$f" .toml)
   figures=--no-figures
   [ "$name" = bentheim_notched ] && figures=
-  "$exe" run "$f" --out "$out/$name" --steps 40 $figures > "$out/$name.log"
+  # From $out with a relative --out, so that the figure scripts' paths are tested for that case.
+  (cd "$out" && "$exe" run "$f" --out "$name" --steps 40 $figures > "$name.log" 2> "$name.err")
   [ "$(head -1 "$out/$name/curve.csv")" = "$header" ] || { echo "$name: bad curve header"; exit 1; }
   [ "$(tail -1 "$out/$name/curve.csv" | cut -d, -f1)" = 40 ] || { echo "$name: curve does not end at step 40"; exit 1; }
   if grep -qiE "nan|inf" "$out/$name/curve.csv"; then echo "$name: non-finite values"; exit 1; fi
@@ -20,9 +22,20 @@ for f in "$cases"/*.toml; do
   [ -s "$out/$name/checkpoint.h5" ] || { echo "$name: no checkpoint"; exit 1; }
   echo "ok: $name ($(head -1 "$out/$name.log"))"
 done
-for png in force_strain final_state; do
-  [ -s "$out/bentheim_notched/$png.png" ] || { echo "no $png.png"; exit 1; }
+# Progress in a log file: plain lines (no carriage return) that count the 40 steps asked for.
+err=$out/bentheim_notched.err
+grep -q "^step 40/40 " "$err" || { echo "no progress line 'step 40/40'"; cat "$err"; exit 1; }
+if grep -q $'\r' "$err"; then echo "carriage return in the progress log"; exit 1; fi
+echo "ok: progress log ($(grep '^step' "$err" | tail -1))"
+# Figures: a PDF beside each PNG, redrawn by its script run from another folder.
+run=$out/bentheim_notched
+for fig in force_strain final_state bands; do
+  for ext in png pdf; do [ -s "$run/$fig.$ext" ] || { echo "no $fig.$ext"; exit 1; }; done
+  rm "$run/$fig.png" "$run/$fig.pdf"
+  (cd /tmp && gnuplot "$run/$fig.gp") || { echo "$fig.gp fails when run from /tmp"; exit 1; }
+  for ext in png pdf; do [ -s "$run/$fig.$ext" ] || { echo "$fig.gp run from /tmp wrote no $fig.$ext"; exit 1; }; done
 done
+echo "ok: figures (PNG + PDF) redrawn from /tmp"
 
 # Resume: 60 + 40 steps equal 100 steps (same threads).
 scene=$cases/tuffeau_2p5_het1.toml
