@@ -115,7 +115,7 @@ int main(int argc, char** argv) {
                 << "peak q_d = " << r.peak_differential_stress * 1e-6 << " MPa at gamma_a = " << 100.0 * r.strain_at_peak
                 << " %; largest Ekin/Wext at an output " << r.max_quasi_static << "\n"
                 << "wrote " << out.string() << "/{curve.csv, particles.h5, particles.xdmf, checkpoint.h5"
-                << (figures ? ", force_strain.png, final_state.png" : "") << "}\n";
+                << (figures ? ", force_strain.png, final_state.png, bands.png, each with its .pdf and .gp" : "") << "}\n";
       if (r.interrupted) {
         std::cout << "continue with: crushband run --resume " << out.string() << "\n";
         return 130;
@@ -133,7 +133,7 @@ int main(int argc, char** argv) {
                 << "peak q_d = " << r.peak_differential_stress * 1e-6 << " MPa at gamma_a = " << 100.0 * r.strain_at_peak
                 << " %\n"
                 << "wrote " << out.string() << "/{curve.csv, solution.pvd, solution_*.vtu, final_cells.csv"
-                << (figures ? ", force_strain.png, final_state.png" : "") << "}\n";
+                << (figures ? ", force_strain.png, final_state.png, each with its .pdf and .gp" : "") << "}\n";
       if (r.stopped) {
         std::cerr << "crushband: FEM stopped: " << r.diagnostic << " (the curve is kept)\n";
         return 5;
