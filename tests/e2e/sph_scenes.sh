@@ -27,8 +27,12 @@ err=$out/bentheim_notched.err
 grep -q "^step 40/40 " "$err" || { echo "no progress line 'step 40/40'"; cat "$err"; exit 1; }
 if grep -q $'\r' "$err"; then echo "carriage return in the progress log"; exit 1; fi
 echo "ok: progress log ($(grep '^step' "$err" | tail -1))"
-# Figures: a PDF beside each PNG, redrawn by its script run from another folder.
+# Figures: the maps on viridis, damage on [0, 1], the scene and γ_a in the title; a PDF beside
+# each PNG, redrawn by its script run from another folder.
 run=$out/bentheim_notched
+grep -q "set palette defined (0 '#440154'" "$run/final_state.gp" || { echo "final_state.gp: not viridis"; exit 1; }
+grep -q 'set cbrange \[0:1\]' "$run/final_state.gp" || { echo "final_state.gp: damage not on [0:1]"; exit 1; }
+grep -q 'title "bentheim notched (SPH) at γ_a = ' "$run/final_state.gp" || { echo "final_state.gp: no γ_a in the title"; exit 1; }
 for fig in force_strain final_state bands; do
   for ext in png pdf; do [ -s "$run/$fig.$ext" ] || { echo "no $fig.$ext"; exit 1; }; done
   rm "$run/$fig.png" "$run/$fig.pdf"
