@@ -24,8 +24,8 @@ for f in "$cases"/*.toml; do
 done
 # Progress in a log file: plain lines (no carriage return) that count the 40 steps asked for.
 err=$out/bentheim_notched.err
-grep -q "^step 40/40 " "$err" || { echo "no progress line 'step 40/40'"; cat "$err"; exit 1; }
 if grep -q $'\r' "$err"; then echo "carriage return in the progress log"; exit 1; fi
+grep -q "^step 40/40 " "$err" || { echo "no progress line 'step 40/40'"; cat "$err"; exit 1; }
 echo "ok: progress log ($(grep '^step' "$err" | tail -1))"
 # Figures: the maps on viridis, damage on [0, 1], the scene and γ_a in the title; a PDF beside
 # each PNG, redrawn by its script run from another folder.
