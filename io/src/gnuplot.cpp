@@ -33,7 +33,7 @@ void run_gnuplot(const std::filesystem::path& script) {
 
 // A data file as the script names it: relative to the script's folder, which the script enters.
 std::string data_path(const std::filesystem::path& csv, const std::filesystem::path& script) {
-  return quoted(std::filesystem::relative(csv, script.parent_path()).generic_string());
+  return quoted(std::filesystem::relative(csv, std::filesystem::absolute(script).parent_path()).generic_string());
 }
 
 // The script's head: it enters its own folder (ARG0 is the script as gnuplot was given it), so
