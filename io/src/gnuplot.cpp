@@ -77,8 +77,7 @@ std::vector<std::string> write_colour_ranges(std::ostream& gp, const std::filesy
     const std::string n = std::to_string(i + 1);
     if (m.low && m.high && !f.shared_range) {
       std::ostringstream range;
-      range.precision(12);
-      range << "[" << *m.low << ":" << *m.high << "]";
+      range << "[" << number(*m.low) << ":" << number(*m.high) << "]";
       ranges.push_back(range.str());
       continue;
     }
@@ -108,9 +107,8 @@ std::string map_plot(const MapPanel& m, const std::filesystem::path& script, dou
   const double half = 0.55 * length_scale;
   auto half_size = [&](const std::string& column) {
     std::ostringstream size;
-    size.precision(12);
-    if (column.empty()) size << "(" << half * d.side << ")";
-    else size << "($" << column_index(d.csv, column) << "*" << half << ")";
+    if (column.empty()) size << "(" << number(half * d.side) << ")";
+    else size << "($" << column_index(d.csv, column) << "*" << number(half) << ")";
     return size.str();
   };
   std::ostringstream plot;
