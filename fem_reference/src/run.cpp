@@ -1,3 +1,5 @@
+#include <unistd.h>
+
 #include <chrono>
 #include <functional>
 #include <cstdio>
@@ -116,6 +118,21 @@ LoadPathResult follow_load_path(GradientDamageSolver& solver, const scene::Scene
 }
 
 namespace {
+// The curve, and the cells' values at the end drawn as the cells themselves (filled rectangles).
+void write_figures(const std::filesystem::path& dir, const scene::Scene& scene, double strain) {
+  const std::string name = io::plain_text(scene.name);
+  const auto c = dir / "curve.csv";
+  io::write_figure(dir / "force_strain.png",
+                   {{name + " (FEM): differential stress against axial strain", "axial strain γ_a [%]", "stress [MPa]", "",
+                     {{c, "axial_strain", "differential_stress", "q_d = σ_c − F/W", 100.0, 1e-6},
+                      {c, "axial_strain", "von_mises_q", "volume-averaged von Mises q", 100.0, 1e-6}}}});
+  char at[48];
+  std::snprintf(at, sizeof at, " (FEM) at γ_a = %.2f %%", 100.0 * strain);
+  const io::MapData cells{dir / "final_cells.csv", "x", "y", 0.0, "width", "height"};
+  io::write_maps(dir / "final_state.png", {name + at,
+                                           {{cells, "accumulated plastic strain ε^p_{acc}", "eps_acc_p", 1.0, 0.0, {}},
+                                            {cells, "damage d", "damage", 1.0, 0.0, 1.0}}});
+}
 
 const std::vector<std::string> curve_columns = {
     "step",        "axial_strain", "axial_force", "axial_stress",      "differential_stress", "von_mises_q",
@@ -123,19 +140,11 @@ const std::vector<std::string> curve_columns = {
 
 void write_final_outputs(const scene::Scene& scene, const GradientDamageSolver& solver, const RunOptions& o) {
   {
-    io::CsvWriter cells(o.out / "final_cells.csv", {"x", "y", "eps_acc_p", "damage", "pc", "kappa"});
-    for (const CellSample& c : solver.cell_samples()) cells.row({c.x, c.y, c.accumulated_plastic_strain, c.damage, c.pc, c.kappa});
+    io::CsvWriter cells(o.out / "final_cells.csv", {"x", "y", "width", "height", "eps_acc_p", "damage", "pc", "kappa"});
+    for (const CellSample& c : solver.cell_samples())
+      cells.row({c.x, c.y, c.width, c.height, c.accumulated_plastic_strain, c.damage, c.pc, c.kappa});
   }
-  if (!o.figures) return;
-  const std::string name = io::plain_text(scene.name);
-  const auto c = o.out / "curve.csv";
-  io::write_figure(o.out / "force_strain.png",
-                   {{name + " (FEM): differential stress against axial strain", "axial strain γ_a [%]", "stress [MPa]",
-                     "",
-                     {{c, "axial_strain", "differential_stress", "q_d = σ_c − F/W", 100.0, 1e-6},
-                      {c, "axial_strain", "von_mises_q", "volume-averaged von Mises q", 100.0, 1e-6}}}});
-  io::write_particle_maps(o.out / "final_state.png", o.out / "final_cells.csv", "x", "y",
-                          {{"accumulated plastic strain ε^p_{acc}", "eps_acc_p"}, {"damage d", "damage"}}, 1e3, "[mm]");
+  if (o.figures) write_figures(o.out, scene, solver.measures().axial_strain);
 }
 
 RunSummary summary_of(const GradientDamageSolver& solver, const RunProgress& p, const LoadPathResult& path) {
@@ -194,6 +203,7 @@ RunSummary run_in_folder(const scene::Scene& scene, const RunOptions& o) {
   if (o.resume) io::write_pvd(o.out / "solution.pvd", p.outputs);  // the entries up to the checkpoint
   else record(0, 0.0), snapshot(0.0);
 
+  const bool terminal = isatty(STDERR_FILENO);
   const LoadPathResult path = follow_load_path(
       solver, scene, final_strain, p.path,
       [&](const NewtonReport& r, double strain, double d) {
@@ -203,7 +213,8 @@ RunSummary run_in_folder(const scene::Scene& scene, const RunOptions& o) {
           p.next_output += output_interval;
           checkpoint();
         }
-        if (!o.verbose)
+        // On a terminal one line rewritten in place; a log gets no '\r' and the last line only.
+        if (!o.verbose && terminal)
           std::cerr << "\rFEM step " << p.path.steps << "  gamma_a " << 100.0 * strain << " %  Newton " << r.iterations
                     << "  dgamma " << d << "      " << std::flush;
         return !interrupt->requested();
@@ -211,7 +222,8 @@ RunSummary run_in_folder(const scene::Scene& scene, const RunOptions& o) {
       o.verbose);
   const int signal_number = interrupt->signal_number();
   interrupt.reset();
-  std::cerr << "\n";
+  if (terminal) std::cerr << "\n";
+  std::cerr << "FEM step " << p.path.steps << "  gamma_a " << 100.0 * p.path.strain << " %\n";
   if (p.outputs.back().first != p.path.strain) snapshot(p.path.strain);
   checkpoint();
   write_final_outputs(scene, solver, o);
