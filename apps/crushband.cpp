@@ -1,4 +1,5 @@
-// crushband: command-line entry points. Each subcommand parses its options and calls a library.
+// crushband: command-line entry points. Each subcommand registers its options (add_*) and runs
+// (run_*) by calling a library; main parses and turns the library's errors into exit codes.
 #include <CLI/CLI.hpp>
 #include <cmath>
 #include <cstdlib>
@@ -7,10 +8,9 @@
 
 #include "crushband/fem/gradient_damage.hpp"
 #include "crushband/io/errors.hpp"
-#include "crushband/io/interrupt.hpp"
-#include "crushband/io/run_folder.hpp"
 #include "crushband/io/gnuplot.hpp"
 #include "crushband/io/interrupt.hpp"
+#include "crushband/io/run_folder.hpp"
 #include "crushband/scene/input.hpp"
 #include "crushband/scene/point_case.hpp"
 #include "crushband/scene/scene.hpp"
@@ -45,212 +45,283 @@ const scene::Range at_least_one{1.0, INFINITY, false, true};
 const CLI::Validator a_folder(
     [](std::string& text) -> std::string { return text.empty() ? "an empty path names no folder" : ""; }, "FOLDER", "");
 
-}  // namespace
+// What every command records in its outputs: the version and the commit of the build.
+struct Build {
+  std::string version = std::string(crushband::version()) + " (commit " + std::string(crushband::commit()) + ")";
+  std::string commit = std::string(crushband::commit());
+};
 
-int main(int argc, char** argv) {
-  CLI::App app{"crushband: compaction bands in porous rock (SPH and FEM with nonlocal damage)"};
-  // Recorded in every output, so that a result names the commit that made it.
-  const std::string build = std::string(crushband::version()) + " (commit " + std::string(crushband::commit()) + ")";
-  app.set_version_flag("--version", build);
-  app.require_subcommand(1);
+const std::string set_help = "override a scene value, KEY=VALUE with a dotted key and a TOML value (repeatable)";
 
-  fs::path point_file, point_out, point_plot;
-  bool point_bifurcation = false;
-  auto* point = app.add_subcommand("point", "Drive one material point along the [path] of FILE");
-  point->add_option("FILE", point_file, "point file (TOML)")->required();
-  point->add_option("--out", point_out, "CSV to write")->required();
-  point->add_flag("--bifurcation", point_bifurcation, "add min det A/det Ae over beta and its beta");
-  point->add_option("--plot", point_plot, "PNG of the stress path, damage and plastic strain (gnuplot)");
+// One rule for every run's output folder: the folder resumed, else --out, else the scene's
+// [output] directory (its fem/ subfolder for the FEM), else out/<name> (out/<name>_fem).
+fs::path output_folder(const fs::path& resume, const fs::path& out, const scene::Scene& s, bool fem) {
+  if (!resume.empty()) return resume;
+  if (!out.empty()) return out;
+  if (!s.output.directory.empty()) return fem ? s.output.directory / "fem" : s.output.directory;
+  return fs::path("out") / (fem ? s.name + "_fem" : s.name);
+}
 
-  fs::path bif_file, bif_out;
-  auto* bif = app.add_subcommand("bifurcation", "det A/det Ae against beta at the end of the [path]");
-  bif->add_option("FILE", bif_file, "point file (TOML)")->required();
-  bif->add_option("--out", bif_out, "CSV to write")->required();
+// A run is given a scene, or the folder of an earlier run to resume with its own scene.toml.
+scene::Scene scene_of_run(const char* command, const fs::path& file, const fs::path& resume,
+                          const std::vector<std::string>& overrides) {
+  if (file.empty() == resume.empty()) throw scene::InputError(std::string(command) + ": give either SCENE or --resume DIR");
+  return resume.empty() ? scene::load_scene(file, overrides) : scene::load_scene(resume / "scene.toml");
+}
 
-  fs::path run_file, run_out, run_resume;
-  long run_steps = -1;
-  bool run_no_figures = false;
-  auto* run = app.add_subcommand("run", "Run the SPH solver on a scene; writes curve.csv, particles.h5/.xdmf, figures");
-  run->add_option("SCENE", run_file, "scene file (TOML)");
-  run->add_option("--out", run_out, "output directory (default out/<scene name>)")->check(a_folder);
-  run->add_option("--resume", run_resume, "continue the interrupted run in this directory")->check(a_folder);
-  run->add_option("--steps", run_steps, "stop after this many steps (a short check of a scene)")->check(in(at_least_one));
-  run->add_flag("--no-figures", run_no_figures, "skip the gnuplot figures");
-  bool run_overwrite = false;
-  run->add_flag("--overwrite", run_overwrite, "replace the run that the output directory holds (its files are deleted first)")
-      ->excludes("--resume");
+// Options shared by the two solver runs.
+struct RunArguments {
+  fs::path scene, out, resume;
   std::vector<std::string> overrides;
-  const std::string set_help = "override a scene value, KEY=VALUE with a dotted key and a TOML value (repeatable)";
-  run->add_option("--set", overrides, set_help)->excludes("--resume");
+  bool no_figures = false, overwrite = false;
+};
 
-  fs::path bench_file;
-  long bench_steps = 500;
-  auto* bench = app.add_subcommand("bench", "SPH particle-steps per second on 1 and 2 threads");
-  bench->add_option("SCENE", bench_file, "scene file (TOML)")->required();
-  bench->add_option("--steps", bench_steps, "timed steps per thread count")->check(in(at_least_one));
-  bench->add_option("--set", overrides, set_help);
-
-  fs::path fem_file, fem_out, fem_resume;
-  bool fem_no_figures = false;
-  int fem_threads = 0;
-  auto* fem = app.add_subcommand("fem", "Run the deal.II gradient-damage reference on a scene's [fem] section");
-  fem->add_option("SCENE", fem_file, "scene file (TOML)");
-  auto* fem_out_option = fem->add_option("--out", fem_out, "output directory (default out/<scene name>_fem)")->check(a_folder);
-  fem->add_option("--resume", fem_resume, "continue the interrupted run in this directory")
-      ->excludes(fem_out_option)
-      ->check(a_folder);
-  fem->add_option("--threads", fem_threads, "assembly threads (default 0: all)")->check(in(scene::Range::non_negative()));
-  fem->add_flag("--no-figures", fem_no_figures, "skip the gnuplot figures");
-  bool fem_overwrite = false;
-  fem->add_flag("--overwrite", fem_overwrite, "replace the run that the output directory holds (its files are deleted first)")
+void add_run_arguments(CLI::App* c, RunArguments& a, const std::string& default_out) {
+  c->add_option("SCENE", a.scene, "scene file (TOML)");
+  auto* out = c->add_option("--out", a.out, "output directory (default " + default_out + ")")->check(a_folder);
+  c->add_option("--resume", a.resume, "continue the interrupted run in this directory")->excludes(out)->check(a_folder);
+  c->add_flag("--no-figures", a.no_figures, "skip the gnuplot figures");
+  c->add_flag("--overwrite", a.overwrite, "replace the run that the output directory holds (its files are deleted first)")
       ->excludes("--resume");
-  fem->add_option("--set", overrides, set_help)->excludes("--resume");
-  bool fem_verbose = false;
-  fem->add_flag("--verbose", fem_verbose, "print the Newton residuals (u, nonlocal) of every load step");
+  c->add_option("--set", a.overrides, set_help)->excludes("--resume");
+}
 
-  fs::path band_dir;
-  std::vector<double> band_x = {-6e-3, 0.0, 6e-3};
-  auto* band = app.add_subcommand("bandwidth", "Gaussian FWHM of eps_acc^p across the band at the end of an SPH run");
-  band->add_option("DIR", band_dir, "output directory of crushband run")->required();
-  band->add_option("--x", band_x, "x of the vertical sections [m] (default -6e-3 0 6e-3)")->check(in({}));
+// crushband run: the SPH solver on a scene.
+struct SphRunCommand {
+  RunArguments a;
+  long steps = -1;
+};
 
-  fs::path compare_a, compare_b, compare_plot;
-  auto* compare = app.add_subcommand("compare", "Peak, strain at peak and RMS distance of two curve.csv files (SPH or FEM)");
-  compare->add_option("A", compare_a, "first curve.csv")->required();
-  compare->add_option("B", compare_b, "second curve.csv")->required();
-  compare->add_option("--plot", compare_plot, "PNG with both curves (gnuplot)");
+void add_sph_run(CLI::App& app, SphRunCommand& c, CLI::App*& sub) {
+  sub = app.add_subcommand("run", "Run the SPH solver on a scene; writes curve.csv, particles.h5/.xdmf, figures");
+  add_run_arguments(sub, c.a, "out/<scene name>");
+  sub->add_option("--steps", c.steps, "stop after this many steps (a short check of a scene)")->check(in(at_least_one));
+}
 
-  std::string verify_suite;
-  verification::SuiteOptions verify_options;
-  double verify_final_strain = 0.0, verify_speed_scale = 0.0;
-  bool verify_no_figures = false;
-  auto* verify = app.add_subcommand("verify", "Run a verification suite: CSV tables, PNG figures and a summary");
-  verify->add_option("SUITE", verify_suite, "kernel, laplacian, stability, bandwidth, compare, resolution, length_scale, "
-                                           "readings or tradeoff")->required();
-  verify->add_option("--out", verify_options.out, "directory of the suites' tables and figures (default out/verify)");
-  verify->add_option("--cases", verify_options.cases, "directory of the shipped scenes (default cases)");
-  verify->add_option("--runs", verify_options.runs, "solver runs of the studies, reused when unchanged (default out/runs)");
-  verify->add_option("--final-strain", verify_final_strain, "shorter platen travel gamma_a for the studies' runs")
-      ->check(in({0.0, 0.5, true, false}));
-  verify->add_option("--speed-scale", verify_speed_scale, "coarser SPH time scaling for the studies' runs")
-      ->check(in(at_least_one));
-  verify->add_option("--set", verify_options.overrides, set_help + ", for every scene of the study");
-  verify->add_flag("--no-figures", verify_no_figures, "skip the figures of the solver runs");
-
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    // --help and --version exit 0; a bad command line is an input error like a bad scene.
-    return app.exit(e) == 0 ? 0 : 2;
-  }
-  try {
-    if (*run) {
-      if (run_file.empty() == run_resume.empty()) throw scene::InputError("run: give either SCENE or --resume DIR");
-      const bool resume = !run_resume.empty();
-      const auto s = resume ? scene::load_scene(run_resume / "scene.toml") : scene::load_scene(run_file, overrides);
-      const fs::path out = resume                    ? run_resume
-                           : !run_out.empty()        ? run_out
-                           : !s.output.directory.empty() ? s.output.directory
-                                                     : fs::path("out") / s.name;
-      const bool figures = s.output.figures && !run_no_figures;
-      const auto r = sph::run(s, {out, resume, run_steps, figures, build, run_overwrite, std::string(commit())});
-      std::cout << (r.interrupted ? "interrupted" : r.reached_end ? "finished" : "stopped after --steps") << ": "
-                << s.name << ", " << r.domain_particles
-                << " specimen + " << r.particles - r.domain_particles << " platen particles, " << r.steps
-                << " steps to gamma_a = " << 100.0 * r.final_strain << " %, " << r.wall_seconds << " s\n"
-                << "peak q_d = " << r.peak_differential_stress * 1e-6 << " MPa at gamma_a = " << 100.0 * r.strain_at_peak
-                << " %; largest Ekin/Wext at an output " << r.max_quasi_static << "\n"
-                << "wrote " << out.string() << "/{curve.csv, particles.h5, particles.xdmf, checkpoint.h5"
-                << (figures ? ", force_strain.png, final_state.png, bands.png, each with its .pdf and .gp" : "") << "}\n";
-      if (r.interrupted) {
-        std::cout << "continue with: crushband run --resume " << out.string() << "\n";
-        return io::exit_code_of_signal(r.stop_signal);
-      }
-    } else if (*fem) {
-      if (fem_file.empty() == fem_resume.empty()) throw scene::InputError("fem: give either SCENE or --resume DIR");
-      const bool resume = !fem_resume.empty();
-      const auto s = resume ? scene::load_scene(fem_resume / "scene.toml") : scene::load_scene(fem_file, overrides);
-      const fs::path out = resume                        ? fem_resume
-                           : !fem_out.empty()            ? fem_out
-                           : !s.output.directory.empty() ? s.output.directory / "fem"
-                                                         : fs::path("out") / (s.name + "_fem");
-      const bool figures = s.output.figures && !fem_no_figures;
-      const auto r = fem::run(s, {out, figures, build, fem_threads, fem_verbose, resume, fem_overwrite, std::string(commit())});
-      std::cout << (r.interrupted ? "interrupted" : r.stopped ? "stopped" : "finished") << ": " << s.name << " (FEM), "
-                << r.cells << " cells, " << r.dofs << " dofs, " << r.steps << " load steps (" << r.cuts << " cuts), "
-                << r.newton_iterations << " Newton iterations, gamma_a = " << 100.0 * r.final_strain << " %, "
-                << r.wall_seconds << " s\n"
-                << "peak q_d = " << r.peak_differential_stress * 1e-6 << " MPa at gamma_a = " << 100.0 * r.strain_at_peak
-                << " %\n"
-                << "wrote " << out.string() << "/{curve.csv, solution.pvd, solution_*.vtu, final_cells.csv, checkpoint"
-                << (figures ? ", force_strain.png, final_state.png, each with its .pdf and .gp" : "") << "}\n";
-      if (r.interrupted) {
-        std::cout << "continue with: crushband fem --resume " << out.string() << "\n";
-        return io::exit_code_of_signal(r.signal_number);
-      }
-      if (r.stopped) {
-        std::cerr << "crushband: FEM stopped: " << r.diagnostic << " (the curve is kept)\n";
-        return 5;
-      }
-    } else if (*verify) {
-      if (verify_final_strain > 0.0) verify_options.final_strain = verify_final_strain;
-      if (verify_speed_scale > 0.0) verify_options.speed_scale = verify_speed_scale;
-      verify_options.figures = !verify_no_figures;
-      verify_options.version = build;
-      const auto report = verification::run_suite(verify_suite, verify_options);
-      std::cout << "verify " << verify_suite << ":\n";
-      for (const auto& line : report.lines) std::cout << "  " << line << "\n";
-      std::cout << "wrote";
-      for (const auto& f : report.files) std::cout << " " << f.string();
-      std::cout << "\n";
-    } else if (*compare) {
-      const auto c = verification::compare_curves(verification::read_curve(compare_a), verification::read_curve(compare_b));
-      std::cout << "peak q_d: A " << c.peak_a * 1e-6 << " MPa at gamma_a = " << 100.0 * c.strain_at_peak_a << " %, B "
-                << c.peak_b * 1e-6 << " MPa at " << 100.0 * c.strain_at_peak_b << " %; (A - B)/B = "
-                << 100.0 * c.relative_peak_difference << " %\n"
-                << "RMS distance over gamma_a = " << 100.0 * c.common_from << " ... " << 100.0 * c.common_to
-                << " %: " << c.rms_distance * 1e-6 << " MPa\n";
-      if (!compare_plot.empty()) {
-        // Run folders name the curves.
-        auto label = [](const fs::path& csv) { return io::plain_text(fs::absolute(csv).parent_path().filename().string()); };
-        verification::plot_curves(compare_plot, compare_a, label(compare_a), compare_b, label(compare_b));
-        std::cout << "wrote " << compare_plot.string() << "\n";
-      }
-    } else if (*band) {
-      double sum = 0.0;
-      int found = 0;
-      for (const auto& b : verification::band_widths_of_run(band_dir, band_x)) {
-        if (!b.fit.found) {
-          std::cout << "x = " << b.x * 1e3 << " mm: no plastic strain on this section\n";
-          continue;
-        }
-        std::cout << "x = " << b.x * 1e3 << " mm: FWHM " << b.fit.fwhm * 1e3 << " mm, centre y = " << b.fit.centre * 1e3
-                  << " mm, peak eps_acc^p " << b.fit.amplitude << ", rms misfit " << b.fit.rms_misfit
-                  << "; with a baseline: FWHM " << b.with_baseline.fwhm * 1e3 << " mm, baseline "
-                  << b.with_baseline.baseline << ", rms misfit " << b.with_baseline.rms_misfit << "\n";
-        sum += b.fit.fwhm;
-        ++found;
-      }
-      if (found) std::cout << "mean FWHM over " << found << " sections: " << sum / found * 1e3 << " mm\n";
-    } else if (*bench) {
-      const auto s = scene::load_scene(bench_file, overrides);
-      const double one = sph::particle_steps_per_second(s, bench_steps, 1);
-      const double two = sph::particle_steps_per_second(s, bench_steps, 2);
-      std::cout << s.name << ": particle-steps/s: 1 thread " << one << ", 2 threads " << two << " (" << two / 2.0
-                << " per core; speed-up " << two / one << ")\n";
-    } else if (*point) {
-      const auto c = scene::load_point_case(point_file);
-      verification::write_point_history(c, point_out, point_bifurcation);
-      std::cout << "wrote " << point_out.string() << " (" << c.path.steps << " steps)\n";
-      if (!point_plot.empty()) {
-        verification::plot_point_history(point_out, point_plot, point_bifurcation);
-        std::cout << "wrote " << point_plot.string() << "\n";
-      }
-    } else if (*bif) {
-      const auto c = scene::load_point_case(bif_file);
-      verification::write_end_state_bifurcation(c, bif_out);
-      std::cout << "wrote " << bif_out.string() << "\n";
+int run_sph_run(const SphRunCommand& c, const Build& build) {
+  const bool resume = !c.a.resume.empty();
+  const auto s = scene_of_run("run", c.a.scene, c.a.resume, c.a.overrides);
+  const fs::path out = output_folder(c.a.resume, c.a.out, s, false);
+  const bool figures = s.output.figures && !c.a.no_figures;
+  const auto r = sph::run(s, {out, resume, c.steps, figures, build.version, c.a.overwrite, build.commit});
+    std::cout << (r.interrupted ? "interrupted" : r.reached_end ? "finished" : "stopped after --steps") << ": "
+              << s.name << ", " << r.domain_particles
+              << " specimen + " << r.particles - r.domain_particles << " platen particles, " << r.steps
+              << " steps to gamma_a = " << 100.0 * r.final_strain << " %, " << r.wall_seconds << " s\n"
+              << "peak q_d = " << r.peak_differential_stress * 1e-6 << " MPa at gamma_a = " << 100.0 * r.strain_at_peak
+              << " %; largest Ekin/Wext at an output " << r.max_quasi_static << "\n"
+              << "wrote " << out.string() << "/{curve.csv, particles.h5, particles.xdmf, checkpoint.h5"
+              << (figures ? ", force_strain.png, final_state.png, bands.png, each with its .pdf and .gp" : "") << "}\n";
+    if (r.interrupted) {
+      std::cout << "continue with: crushband run --resume " << out.string() << "\n";
+      return io::exit_code_of_signal(r.stop_signal);
     }
+  return 0;
+}
+
+// crushband fem: the deal.II reference on a scene's [fem] section.
+struct FemRunCommand {
+  RunArguments a;
+  int threads = 0;
+  bool verbose = false;
+};
+
+void add_fem_run(CLI::App& app, FemRunCommand& c, CLI::App*& sub) {
+  sub = app.add_subcommand("fem", "Run the deal.II gradient-damage reference on a scene's [fem] section");
+  add_run_arguments(sub, c.a, "out/<scene name>_fem");
+  sub->add_option("--threads", c.threads, "assembly threads (default 0: all)")->check(in(scene::Range::non_negative()));
+  sub->add_flag("--verbose", c.verbose, "print the Newton residuals (u, nonlocal) of every load step");
+}
+
+int run_fem_run(const FemRunCommand& c, const Build& build) {
+  const bool resume = !c.a.resume.empty();
+  const auto s = scene_of_run("fem", c.a.scene, c.a.resume, c.a.overrides);
+  const fs::path out = output_folder(c.a.resume, c.a.out, s, true);
+  const bool figures = s.output.figures && !c.a.no_figures;
+  const auto r =
+      fem::run(s, {out, figures, build.version, c.threads, c.verbose, resume, c.a.overwrite, build.commit});
+    std::cout << (r.interrupted ? "interrupted" : r.stopped ? "stopped" : "finished") << ": " << s.name << " (FEM), "
+              << r.cells << " cells, " << r.dofs << " dofs, " << r.steps << " load steps (" << r.cuts << " cuts), "
+              << r.newton_iterations << " Newton iterations, gamma_a = " << 100.0 * r.final_strain << " %, "
+              << r.wall_seconds << " s\n"
+              << "peak q_d = " << r.peak_differential_stress * 1e-6 << " MPa at gamma_a = " << 100.0 * r.strain_at_peak
+              << " %\n"
+              << "wrote " << out.string() << "/{curve.csv, solution.pvd, solution_*.vtu, final_cells.csv, checkpoint"
+              << (figures ? ", force_strain.png, final_state.png, each with its .pdf and .gp" : "") << "}\n";
+    if (r.interrupted) {
+      std::cout << "continue with: crushband fem --resume " << out.string() << "\n";
+      return io::exit_code_of_signal(r.signal_number);
+    }
+    if (r.stopped) {
+      std::cerr << "crushband: FEM stopped: " << r.diagnostic << " (the curve is kept)\n";
+      return 5;
+    }
+  return 0;
+}
+
+// crushband bench: SPH particle-steps per second.
+struct BenchCommand {
+  fs::path scene;
+  long steps = 500;
+  std::vector<std::string> overrides;
+};
+
+void add_bench(CLI::App& app, BenchCommand& c, CLI::App*& sub) {
+  sub = app.add_subcommand("bench", "SPH particle-steps per second on 1 and 2 threads");
+  sub->add_option("SCENE", c.scene, "scene file (TOML)")->required();
+  sub->add_option("--steps", c.steps, "timed steps per thread count")->check(in(at_least_one));
+  sub->add_option("--set", c.overrides, set_help);
+}
+
+int run_bench(const BenchCommand& c) {
+  const auto s = scene::load_scene(c.scene, c.overrides);
+  const double one = sph::particle_steps_per_second(s, c.steps, 1);
+  const double two = sph::particle_steps_per_second(s, c.steps, 2);
+  std::cout << s.name << ": particle-steps/s: 1 thread " << one << ", 2 threads " << two << " (" << two / 2.0
+            << " per core; speed-up " << two / one << ")\n";
+  return 0;
+}
+
+// crushband point and bifurcation: one material point along a path.
+struct PointCommand {
+  fs::path file, out, plot;
+  bool bifurcation = false;
+};
+
+void add_point(CLI::App& app, PointCommand& c, CLI::App*& sub) {
+  sub = app.add_subcommand("point", "Drive one material point along the [path] of FILE");
+  sub->add_option("FILE", c.file, "point file (TOML)")->required();
+  sub->add_option("--out", c.out, "CSV to write")->required();
+  sub->add_flag("--bifurcation", c.bifurcation, "add min det A/det Ae over beta and its beta");
+  sub->add_option("--plot", c.plot, "PNG of the stress path, damage and plastic strain (gnuplot)");
+}
+
+int run_point(const PointCommand& c) {
+  const auto p = scene::load_point_case(c.file);
+  verification::write_point_history(p, c.out, c.bifurcation);
+  std::cout << "wrote " << c.out.string() << " (" << p.path.steps << " steps)\n";
+  if (!c.plot.empty()) {
+    verification::plot_point_history(c.out, c.plot, c.bifurcation);
+    std::cout << "wrote " << c.plot.string() << "\n";
+  }
+  return 0;
+}
+
+void add_bifurcation(CLI::App& app, PointCommand& c, CLI::App*& sub) {
+  sub = app.add_subcommand("bifurcation", "det A/det Ae against beta at the end of the [path]");
+  sub->add_option("FILE", c.file, "point file (TOML)")->required();
+  sub->add_option("--out", c.out, "CSV to write")->required();
+}
+
+int run_bifurcation(const PointCommand& c) {
+  verification::write_end_state_bifurcation(scene::load_point_case(c.file), c.out);
+  std::cout << "wrote " << c.out.string() << "\n";
+  return 0;
+}
+
+// crushband bandwidth: the band's FWHM at vertical sections of a finished run.
+struct BandwidthCommand {
+  fs::path dir;
+  std::vector<double> x = {-6e-3, 0.0, 6e-3};
+};
+
+void add_bandwidth(CLI::App& app, BandwidthCommand& c, CLI::App*& sub) {
+  sub = app.add_subcommand("bandwidth", "Gaussian FWHM of eps_acc^p across the band at the end of an SPH run");
+  sub->add_option("DIR", c.dir, "output directory of crushband run")->required();
+  sub->add_option("--x", c.x, "x of the vertical sections [m] (default -6e-3 0 6e-3)")->check(in({}));
+}
+
+int run_bandwidth(const BandwidthCommand& c) {
+  const fs::path& band_dir = c.dir;
+  const std::vector<double>& band_x = c.x;
+    double sum = 0.0;
+    int found = 0;
+    for (const auto& b : verification::band_widths_of_run(band_dir, band_x)) {
+      if (!b.fit.found) {
+        std::cout << "x = " << b.x * 1e3 << " mm: no plastic strain on this section\n";
+        continue;
+      }
+      std::cout << "x = " << b.x * 1e3 << " mm: FWHM " << b.fit.fwhm * 1e3 << " mm, centre y = " << b.fit.centre * 1e3
+                << " mm, peak eps_acc^p " << b.fit.amplitude << ", rms misfit " << b.fit.rms_misfit
+                << "; with a baseline: FWHM " << b.with_baseline.fwhm * 1e3 << " mm, baseline "
+                << b.with_baseline.baseline << ", rms misfit " << b.with_baseline.rms_misfit << "\n";
+      sum += b.fit.fwhm;
+      ++found;
+    }
+    if (found) std::cout << "mean FWHM over " << found << " sections: " << sum / found * 1e3 << " mm\n";
+  return 0;
+}
+
+// crushband compare: two force curves side by side.
+struct CompareCommand {
+  fs::path a, b, plot;
+};
+
+void add_compare(CLI::App& app, CompareCommand& c, CLI::App*& sub) {
+  sub = app.add_subcommand("compare", "Peak, strain at peak and RMS distance of two curve.csv files (SPH or FEM)");
+  sub->add_option("A", c.a, "first curve.csv")->required();
+  sub->add_option("B", c.b, "second curve.csv")->required();
+  sub->add_option("--plot", c.plot, "PNG with both curves (gnuplot)");
+}
+
+int run_compare(const CompareCommand& cmd) {
+  const fs::path &compare_a = cmd.a, &compare_b = cmd.b, &compare_plot = cmd.plot;
+  const auto c = verification::compare_curves(verification::read_curve(compare_a), verification::read_curve(compare_b));
+    std::cout << "peak q_d: A " << c.peak_a * 1e-6 << " MPa at gamma_a = " << 100.0 * c.strain_at_peak_a << " %, B "
+              << c.peak_b * 1e-6 << " MPa at " << 100.0 * c.strain_at_peak_b << " %; (A - B)/B = "
+              << 100.0 * c.relative_peak_difference << " %\n"
+              << "RMS distance over gamma_a = " << 100.0 * c.common_from << " ... " << 100.0 * c.common_to
+              << " %: " << c.rms_distance * 1e-6 << " MPa\n";
+    if (!compare_plot.empty()) {
+      // Run folders name the curves.
+      auto label = [](const fs::path& csv) { return io::plain_text(fs::absolute(csv).parent_path().filename().string()); };
+      verification::plot_curves(compare_plot, compare_a, label(compare_a), compare_b, label(compare_b));
+      std::cout << "wrote " << compare_plot.string() << "\n";
+    }
+  return 0;
+}
+
+// crushband verify: a verification suite.
+struct VerifyCommand {
+  std::string suite;
+  verification::SuiteOptions options;
+  double final_strain = 0.0, speed_scale = 0.0;
+  bool no_figures = false;
+};
+
+void add_verify(CLI::App& app, VerifyCommand& c, CLI::App*& sub) {
+  sub = app.add_subcommand("verify", "Run a verification suite: CSV tables, PNG figures and a summary");
+  sub->add_option("SUITE", c.suite, "kernel, laplacian, stability, bandwidth, compare, resolution, length_scale, "
+                                    "readings or tradeoff")->required();
+  sub->add_option("--out", c.options.out, "directory of the suites' tables and figures (default out/verify)");
+  sub->add_option("--cases", c.options.cases, "directory of the shipped scenes (default cases)");
+  sub->add_option("--runs", c.options.runs, "solver runs of the studies, reused when unchanged (default out/runs)");
+  sub->add_option("--final-strain", c.final_strain, "shorter platen travel gamma_a for the studies' runs")
+      ->check(in({0.0, 0.5, true, false}));
+  sub->add_option("--speed-scale", c.speed_scale, "coarser SPH time scaling for the studies' runs")->check(in(at_least_one));
+  sub->add_option("--set", c.options.overrides, set_help + ", for every scene of the study");
+  sub->add_flag("--no-figures", c.no_figures, "skip the figures of the solver runs");
+}
+
+int run_verify(VerifyCommand c, const Build& build) {
+  if (c.final_strain > 0.0) c.options.final_strain = c.final_strain;
+  if (c.speed_scale > 0.0) c.options.speed_scale = c.speed_scale;
+  c.options.figures = !c.no_figures;
+  c.options.version = build.version;
+  const auto report = verification::run_suite(c.suite, c.options);
+  std::cout << "verify " << c.suite << ":\n";
+  for (const auto& line : report.lines) std::cout << "  " << line << "\n";
+  std::cout << "wrote";
+  for (const auto& f : report.files) std::cout << " " << f.string();
+  std::cout << "\n";
+  return 0;
+}
+
+// The library's errors as exit codes: 2 bad input, file or folder; 3 a material path that cannot
+// be followed; 4 an unstable run; 130 a study interrupted; 1 anything else.
+int exit_code_of_error() {
+  try {
+    throw;
   } catch (const verification::StudyInterrupted& e) {
     std::cerr << "crushband: " << e.what() << "; the finished runs are kept, run the same command to continue\n";
     return 130;
@@ -276,5 +347,49 @@ int main(int argc, char** argv) {
     std::cerr << "crushband: error: " << e.what() << "\n";
     return 1;
   }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"crushband: compaction bands in porous rock (SPH and FEM with nonlocal damage)"};
+  const Build build;  // recorded in every output, so that a result names the commit that made it
+  app.set_version_flag("--version", build.version);
+  app.require_subcommand(1);
+  PointCommand point, bifurcation;
+  SphRunCommand sph_run;
+  FemRunCommand fem_run;
+  BenchCommand bench;
+  BandwidthCommand bandwidth;
+  CompareCommand compare;
+  VerifyCommand verify;
+  CLI::App *point_app, *bifurcation_app, *sph_app, *bench_app, *fem_app, *bandwidth_app, *compare_app, *verify_app;
+  add_point(app, point, point_app);
+  add_bifurcation(app, bifurcation, bifurcation_app);
+  add_sph_run(app, sph_run, sph_app);
+  add_bench(app, bench, bench_app);
+  add_fem_run(app, fem_run, fem_app);
+  add_bandwidth(app, bandwidth, bandwidth_app);
+  add_compare(app, compare, compare_app);
+  add_verify(app, verify, verify_app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    // --help and --version exit 0; a bad command line is an input error like a bad scene.
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+  try {
+    if (*sph_app) return run_sph_run(sph_run, build);
+    if (*fem_app) return run_fem_run(fem_run, build);
+    if (*verify_app) return run_verify(verify, build);
+    if (*compare_app) return run_compare(compare);
+    if (*bandwidth_app) return run_bandwidth(bandwidth);
+    if (*bench_app) return run_bench(bench);
+    if (*point_app) return run_point(point);
+    if (*bifurcation_app) return run_bifurcation(bifurcation);
+  } catch (...) {
+    return exit_code_of_error();
+  }
   return 0;
 }
+
