@@ -3,8 +3,7 @@ add_library(io
   src/gnuplot.cpp
   src/hdf5.cpp
   src/interrupt.cpp
-  src/particle_snapshots.cpp
-  src/pvd.cpp)
+  src/particle_snapshots.cpp)
 add_library(crushband::io ALIAS io)
 target_include_directories(io PUBLIC include)
 # HDF5 stays private: only io/ knows file formats. Its headers include mpi.h.

@@ -116,6 +116,7 @@ struct GradientDamageSolver::Impl {
   std::vector<double> stiffness_scale;
   std::vector<double> point_weight;  // JxW of every point (small strain: the reference geometry)
   double top_displacement = 0.0, committed_top_displacement = 0.0, dt = 0.0;
+  double time = 0.0;  // Σ dt of the committed steps
 
   Impl(const scene::Scene& s, Customisation c)
       : scene(s),
@@ -812,6 +813,7 @@ void GradientDamageSolver::commit() {
   impl_->committed_solution = impl_->solution;
   impl_->committed_full_residual = impl_->full_residual;
   impl_->committed_top_displacement = impl_->top_displacement;
+  impl_->time += impl_->dt;
 }
 
 void GradientDamageSolver::reject() {
@@ -914,6 +916,7 @@ std::size_t GradientDamageSolver::dofs() const { return impl_->dof_handler.n_dof
 std::size_t GradientDamageSolver::cells() const { return impl_->triangulation.n_active_cells(); }
 double GradientDamageSolver::width() const { return impl_->scene.geometry.width; }
 double GradientDamageSolver::height() const { return impl_->scene.geometry.height; }
+double GradientDamageSolver::time() const { return impl_->time; }
 
 void GradientDamageSolver::write_vtu(const std::filesystem::path& file) const {
   const Impl& m = *impl_;
@@ -930,6 +933,11 @@ void GradientDamageSolver::write_vtu(const std::filesystem::path& file) const {
   for (std::size_t k = 0; k < nodal.size(); ++k)
     out.add_data_vector(m.projection_dofs, nodal[k], Impl::output_fields()[k].first);
   out.build_patches(unsigned(m.settings.degree_displacement));
+  // The physical time goes in as VTK's TIME field; the pvd's timestep is γ_a, as in the SPH's XDMF.
+  DataOutBase::VtkFlags flags(m.time);
+  flags.physical_units = {{"u", "m"}, {"stress_xx", "Pa"}, {"stress_yy", "Pa"}, {"stress_zz", "Pa"},
+                          {"stress_xy", "Pa"}, {"pc", "Pa"}};
+  out.set_flags(flags);
   std::ofstream vtu(file);
   out.write_vtu(vtu);
   if (!vtu) throw std::runtime_error(file.string() + ": cannot write");

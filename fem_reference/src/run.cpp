@@ -1,15 +1,17 @@
+#include <deal.II/base/data_out_base.h>
+
 #include <chrono>
 #include <functional>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
 #include <optional>
+#include <stdexcept>
 
 #include "crushband/fem/gradient_damage.hpp"
 #include "crushband/io/csv.hpp"
 #include "crushband/io/gnuplot.hpp"
 #include "crushband/io/interrupt.hpp"
-#include "crushband/io/pvd.hpp"
 
 namespace crushband::fem {
 
@@ -101,6 +103,19 @@ LoadPathResult follow_load_path(GradientDamageSolver& solver, const scene::Scene
   return out;
 }
 
+namespace {
+// ParaView's index of the VTU series, timestep γ_a; replaced whole, so it is never half written.
+void write_pvd(const std::filesystem::path& file, const std::vector<std::pair<double, std::string>>& outputs) {
+  const std::filesystem::path tmp = file.string() + ".tmp";
+  {
+    std::ofstream out(tmp);
+    dealii::DataOutBase::write_pvd_record(out, outputs);
+    if (!out) throw std::runtime_error(tmp.string() + ": cannot write");
+  }
+  std::filesystem::rename(tmp, file);
+}
+}  // namespace
+
 RunSummary run(const scene::Scene& scene, const RunOptions& o) {
   using clock = std::chrono::steady_clock;
   const auto start = clock::now();
@@ -131,7 +146,7 @@ RunSummary run(const scene::Scene& scene, const RunOptions& o) {
     const std::string name = "solution_" + std::to_string(outputs.size()) + ".vtu";
     solver.write_vtu(o.out / name);
     outputs.emplace_back(strain, name);
-    io::write_pvd(o.out / "solution.pvd", outputs);
+    write_pvd(o.out / "solution.pvd", outputs);
   };
   record(0, 0, 0.0);
   snapshot(0.0);

@@ -45,12 +45,22 @@ void Hdf5File::ensure_groups(const std::string& path) {
 }
 
 void Hdf5File::write(const std::string& path, std::span<const double> data, const std::vector<std::size_t>& shape) {
+  write_array(path, H5T_NATIVE_DOUBLE, data.data(), shape);
+}
+
+void Hdf5File::write(const std::string& path, std::span<const std::int64_t> data,
+                     const std::vector<std::size_t>& shape) {
+  write_array(path, H5T_NATIVE_INT64, data.data(), shape);
+}
+
+void Hdf5File::write_array(const std::string& path, std::int64_t type, const void* data,
+                           const std::vector<std::size_t>& shape) {
   ensure_groups(path);
   if (exists(path)) remove(path);
   std::vector<hsize_t> dims(shape.begin(), shape.end());
   const hid_t space = H5Screate_simple(int(dims.size()), dims.data(), nullptr);
-  const hid_t set = H5Dcreate2(hid_t(id_), path.c_str(), H5T_NATIVE_DOUBLE, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-  const herr_t status = set < 0 ? -1 : H5Dwrite(set, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data());
+  const hid_t set = H5Dcreate2(hid_t(id_), path.c_str(), hid_t(type), space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  const herr_t status = set < 0 ? -1 : H5Dwrite(set, hid_t(type), H5S_ALL, H5S_ALL, H5P_DEFAULT, data);
   if (set >= 0) H5Dclose(set);
   H5Sclose(space);
   if (status < 0) fail(file_, "cannot write " + path);

@@ -33,7 +33,7 @@ std::vector<double> curve_row(const Solver& s, const Measures& m) {
 // The fields of a snapshot, in reusable buffers (one per field, particle-major).
 class SnapshotFields {
  public:
-  explicit SnapshotFields(std::size_t n) : position_(2 * n), velocity_(3 * n), stress_(6 * n), strain_(6 * n) {
+  explicit SnapshotFields(std::size_t n) : position_(2 * n), velocity_(3 * n), stress_(9 * n), strain_(9 * n) {
     for (auto* v : {&damage_, &kappa_, &pc_, &plastic_, &density_, &nonlocal_, &kind_}) v->assign(n, 0.0);
   }
   void write(io::ParticleSnapshots& out, const Solver& s) {
@@ -48,9 +48,9 @@ class SnapshotFields {
       kind_[i] = double(p.kind[i]);
       const bool domain = i < std::size_t(p.domain);
       const material::State* st = domain ? &p.state[i] : nullptr;
-      for (int c = 0; c < 6; ++c) {
-        stress_[6 * i + std::size_t(c)] = p.stress[i](io::tensor6_row[c], io::tensor6_col[c]);
-        strain_[6 * i + std::size_t(c)] = domain ? st->strain(io::tensor6_row[c], io::tensor6_col[c]) : 0.0;
+      for (std::size_t c = 0; c < 9; ++c) {  // row-major
+        stress_[9 * i + c] = p.stress[i](Eigen::Index(c / 3), Eigen::Index(c % 3));
+        strain_[9 * i + c] = domain ? st->strain(Eigen::Index(c / 3), Eigen::Index(c % 3)) : 0.0;
       }
       damage_[i] = domain ? st->damage : 0.0;
       kappa_[i] = domain ? st->kappa : 0.0;
@@ -60,12 +60,12 @@ class SnapshotFields {
     }
     using io::FieldType;
     const io::ParticleField fields[] = {
-        {"velocity", FieldType::vector, velocity_}, {"stress", FieldType::tensor6, stress_},
-        {"strain", FieldType::tensor6, strain_},    {"damage", FieldType::scalar, damage_},
+        {"velocity", FieldType::vector, velocity_}, {"stress", FieldType::tensor, stress_},
+        {"strain", FieldType::tensor, strain_},     {"damage", FieldType::scalar, damage_},
         {"kappa", FieldType::scalar, kappa_},       {"pc", FieldType::scalar, pc_},
         {"eps_acc_p", FieldType::scalar, plastic_}, {"density", FieldType::scalar, density_},
         {"nonlocal_eq_strain", FieldType::scalar, nonlocal_}, {"kind", FieldType::scalar, kind_}};
-    out.write(s.step_count(), s.time(), position_, fields);
+    out.write({s.step_count(), s.measures().axial_strain, s.time()}, position_, fields);
   }
 
  private:

@@ -84,6 +84,9 @@ class GradientDamageSolver {
   std::size_t cells() const;
   double width() const;
   double height() const;
+  // Σ dt of the committed steps [s], the clock of the viscous damage regularisation.
+  double time() const;
+  // The VTU carries the physical time (VTK's TIME field data) and the units of u and the stresses.
   void write_vtu(const std::filesystem::path& file) const;
 
  private:

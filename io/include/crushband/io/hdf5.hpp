@@ -1,6 +1,7 @@
 #pragma once
 // HDF5 files of double arrays and string attributes, through the one HDF5 of the program (the
-// OpenMPI build that deal.II links). Used for particle snapshots and checkpoints.
+// OpenMPI build that deal.II links). Used for particle snapshots and checkpoints; 64-bit integer
+// arrays for the XDMF topology.
 #include <cstdint>
 #include <filesystem>
 #include <span>
@@ -19,6 +20,7 @@ class Hdf5File {
 
   // Row-major array of the given shape at `path` ("/group/name"); missing groups are created.
   void write(const std::string& path, std::span<const double> data, const std::vector<std::size_t>& shape);
+  void write(const std::string& path, std::span<const std::int64_t> data, const std::vector<std::size_t>& shape);
   std::vector<double> read(const std::string& path) const;
   bool exists(const std::string& path) const;
   // String attribute on an object (a group or dataset path, "/" for the file).
@@ -31,6 +33,7 @@ class Hdf5File {
 
  private:
   void ensure_groups(const std::string& path);
+  void write_array(const std::string& path, std::int64_t type, const void* data, const std::vector<std::size_t>& shape);
   std::int64_t id_ = -1;
   std::filesystem::path file_;
 };

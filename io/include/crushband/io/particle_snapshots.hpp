@@ -1,7 +1,7 @@
 #pragma once
 // Particle snapshots: one HDF5 group per output (/snapshots/step_<n>) and an XDMF file beside it
-// that ParaView opens as a time series. Both are complete after every write, so an interrupted
-// run keeps what it wrote.
+// that ParaView (its default reader) and meshio open as a time series. Both are complete after
+// every write, so an interrupted run keeps what it wrote. The layout is in docs/outputs.md.
 #include <filesystem>
 #include <span>
 #include <string>
@@ -11,12 +11,22 @@
 
 namespace crushband::io {
 
-enum class FieldType { scalar, vector, tensor6 };  // 1, 3 and 6 values per particle
+// 1, 3 and 9 values per particle; a tensor row-major (xx, xy, xz, yx, yy, yz, zx, zy, zz), XDMF's
+// "Tensor", which every reader labels alike (readers disagree on the order of "Tensor6").
+enum class FieldType { scalar, vector, tensor };
 
 struct ParticleField {
   std::string name;
   FieldType type = FieldType::scalar;
   std::span<const double> values;  // particle-major: values[p·size + c]
+};
+
+// When a snapshot was taken: the XDMF's time is γ_a, as in the FEM's pvd, so that the two open
+// side by side; the physical time goes along as an attribute.
+struct SnapshotInstant {
+  long step = 0;
+  double axial_strain = 0.0;  // γ_a
+  double time = 0.0;          // [s]
 };
 
 class ParticleSnapshots {
@@ -26,24 +36,20 @@ class ParticleSnapshots {
   ParticleSnapshots(const std::filesystem::path& h5, const std::string& scene_text, const std::string& version);
   ParticleSnapshots(const std::filesystem::path& h5, long resume_after_step);
 
-  // positions: 2 values per particle (x, y).
-  void write(long step, double time, std::span<const double> positions, std::span<const ParticleField> fields);
+  // positions: 2 values per particle (x, y). The particle count is that of the first snapshot.
+  void write(const SnapshotInstant& at, std::span<const double> positions, std::span<const ParticleField> fields);
 
  private:
   struct Entry {
-    long step;
-    double time;
+    SnapshotInstant at;
     std::size_t particles;
     std::vector<std::pair<std::string, FieldType>> fields;
   };
+  void write_vertices(std::size_t particles);
   void write_xdmf() const;
   Hdf5File file_;
   std::filesystem::path xdmf_;
   std::vector<Entry> entries_;
 };
-
-// Component order of a symmetric tensor in XDMF's Tensor6: xx, xy, xz, yy, yz, zz.
-constexpr int tensor6_row[6] = {0, 0, 0, 1, 1, 2};
-constexpr int tensor6_col[6] = {0, 1, 2, 1, 2, 2};
 
 }  // namespace crushband::io
