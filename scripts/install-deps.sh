@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages crushband builds, tests and plots with.
 # Idempotent: packages already present are skipped; apt-get runs only when something is missing.
+# Arguments name further packages (scripts/install-client-deps.sh passes ParaView's).
 set -euo pipefail
 
 packages=(
@@ -11,7 +12,9 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libtomlplusplus-dev libcli11-dev
   gnuplot-nox
+  python3-meshio python3-h5py
 )
+packages+=("$@")
 
 missing=()
 for p in "${packages[@]}"; do

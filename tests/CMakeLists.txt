@@ -52,3 +52,12 @@ set_tests_properties(long.default_scene PROPERTIES LABELS long TIMEOUT 3600)
 add_test(NAME e2e.fem_run
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/fem_run.sh $<TARGET_FILE:crushband> ${PROJECT_SOURCE_DIR}/cases)
 set_tests_properties(e2e.fem_run PROPERTIES LABELS e2e TIMEOUT 300)
+
+# The outputs in other clients: meshio reads the SPH and FEM series; ParaView (not in CI) draws
+# the damage map with its default reader, and the test skips where ParaView is missing.
+add_test(NAME e2e.client_outputs
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/client_outputs.sh $<TARGET_FILE:crushband> ${PROJECT_SOURCE_DIR}/cases)
+set_tests_properties(e2e.client_outputs PROPERTIES LABELS e2e TIMEOUT 300)
+add_test(NAME long.paraview_render
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/paraview_render_long.sh $<TARGET_FILE:crushband> ${PROJECT_SOURCE_DIR}/cases)
+set_tests_properties(long.paraview_render PROPERTIES LABELS long TIMEOUT 600 SKIP_RETURN_CODE 77)
