@@ -109,6 +109,7 @@ void write_pvd(const std::filesystem::path& file, const std::vector<std::pair<do
   const std::filesystem::path tmp = file.string() + ".tmp";
   {
     std::ofstream out(tmp);
+    out.precision(17);  // γ_a as curve.csv has it
     dealii::DataOutBase::write_pvd_record(out, outputs);
     if (!out) throw std::runtime_error(tmp.string() + ": cannot write");
   }

@@ -106,9 +106,11 @@ def check_fem(run, cells):
     g, load = scene["geometry"], scene["loading"]
     series = [(float(d.get("timestep")), d.get("file")) for d in ET.parse(run / "solution.pvd").iter("DataSet")]
     strains = np.array([r["axial_strain"] for r in rows])
-    for gamma, file in series:  # the pvd prints 6 digits
-        if np.abs(strains - gamma).min() > 1e-5 * max(abs(gamma), 1e-12):
-            fail(f"pvd time {gamma} of {file} is no γ_a of the curve")
+    # Both printed to 17 digits; the pvd's is the load path's Σ Δγ_a, the curve's −u_y/H: equal
+    # but for the rounding of u_y = −γ_a·H.
+    for gamma, file in series:
+        if np.abs(strains - gamma).min() > 1e-12 * abs(gamma):
+            fail(f"pvd time {gamma!r} of {file} is no γ_a of the curve")
     gamma, file = series[-1]
     mesh = meshio.read(run / file)
     quads = sum(len(b.data) for b in mesh.cells if b.type == "quad")
