@@ -53,6 +53,10 @@ add_test(NAME e2e.fem_run
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/fem_run.sh $<TARGET_FILE:crushband> ${PROJECT_SOURCE_DIR}/cases)
 set_tests_properties(e2e.fem_run PROPERTIES LABELS e2e TIMEOUT 300)
 
+add_test(NAME e2e.run_integrity
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/run_integrity.sh $<TARGET_FILE:crushband> ${PROJECT_SOURCE_DIR}/cases)
+set_tests_properties(e2e.run_integrity PROPERTIES LABELS e2e TIMEOUT 300)
+
 # The outputs in other clients: meshio reads the SPH and FEM series; ParaView (not in CI) draws
 # the damage map with its default reader, and the test skips where ParaView is missing.
 add_test(NAME e2e.client_outputs

@@ -1,6 +1,6 @@
 #pragma once
-// The SPH solver of the plane-strain biaxial test (MODEL.md §3–4): one class whose step() runs
-// the phases of MODEL.md §3 in order. Particle data are kept as one array per quantity, domain
+// The SPH solver of the plane-strain biaxial test (docs/model.md §3–4): one class whose step() runs
+// the phases of docs/model.md §3 in order. Particle data are kept as one array per quantity, domain
 // particles first, then the dummy platen particles. Per metre of out-of-plane thickness.
 #include <Eigen/Core>
 #include <filesystem>
@@ -79,9 +79,12 @@ class Solver {
 
   // Everything that determines the continuation, so a resumed run matches an uninterrupted one.
   void write_checkpoint(const std::filesystem::path& file) const;
+  // A checkpoint that fails its checksums, holds non-finite values or belongs to another scene is
+  // an io::FormatError that starts "corrupted checkpoint", and the solver is left as it was.
   void read_checkpoint(const std::filesystem::path& file);
 
  private:
+  void restore_checkpoint(const std::filesystem::path& file);
   void update_neighbours();
   void extrapolate_to_dummies();
   void velocity_gradient_and_continuity();
