@@ -7,7 +7,7 @@ add_library(io
   src/run_folder.cpp
   src/run_summary.cpp)
 add_library(crushband::io ALIAS io)
-target_include_directories(io PUBLIC include)
+crushband_package_library(io)
 # HDF5 stays private: only io/ knows file formats. Its headers include mpi.h.
 target_link_libraries(io PRIVATE HDF5::HDF5 MPI::MPI_C)
 target_link_libraries(io PRIVATE nlohmann_json::nlohmann_json)
