@@ -4,7 +4,6 @@ add_library(io
   src/hdf5.cpp
   src/interrupt.cpp
   src/particle_snapshots.cpp
-  src/pvd.cpp
   src/run_folder.cpp
   src/run_summary.cpp)
 add_library(crushband::io ALIAS io)

@@ -1,4 +1,5 @@
 #include <unistd.h>
+#include <deal.II/base/data_out_base.h>
 
 #include <chrono>
 #include <functional>
@@ -6,6 +7,7 @@
 #include <fstream>
 #include <iostream>
 #include <optional>
+#include <stdexcept>
 
 #include "crushband/fem/checkpoint.hpp"
 #include "crushband/fem/gradient_damage.hpp"
@@ -14,7 +16,6 @@
 #include "crushband/io/run_summary.hpp"
 #include "crushband/io/gnuplot.hpp"
 #include "crushband/io/interrupt.hpp"
-#include "crushband/io/pvd.hpp"
 
 namespace crushband::fem {
 
@@ -118,6 +119,18 @@ LoadPathResult follow_load_path(GradientDamageSolver& solver, const scene::Scene
 }
 
 namespace {
+// ParaView's index of the VTU series, timestep γ_a; replaced whole, so it is never half written.
+void write_pvd(const std::filesystem::path& file, const std::vector<std::pair<double, std::string>>& outputs) {
+  const std::filesystem::path tmp = file.string() + ".tmp";
+  {
+    std::ofstream out(tmp);
+    out.precision(17);  // γ_a as curve.csv has it
+    dealii::DataOutBase::write_pvd_record(out, outputs);
+    if (!out) throw std::runtime_error(tmp.string() + ": cannot write");
+  }
+  std::filesystem::rename(tmp, file);
+}
+
 // The curve, and the cells' values at the end drawn as the cells themselves (filled rectangles).
 void write_figures(const std::filesystem::path& dir, const scene::Scene& scene, double strain) {
   const std::string name = io::plain_text(scene.name);
@@ -194,13 +207,13 @@ RunSummary run_in_folder(const scene::Scene& scene, const RunOptions& o) {
     const std::string name = "solution_" + std::to_string(p.outputs.size()) + ".vtu";
     solver.write_vtu(o.out / name);
     p.outputs.emplace_back(strain, name);
-    io::write_pvd(o.out / "solution.pvd", p.outputs);
+    write_pvd(o.out / "solution.pvd", p.outputs);
   };
   auto checkpoint = [&] {
     p.wall_seconds = earlier_seconds + std::chrono::duration<double>(clock::now() - start).count();
     write_checkpoint(checkpoint_file, scene, solver, p);
   };
-  if (o.resume) io::write_pvd(o.out / "solution.pvd", p.outputs);  // the entries up to the checkpoint
+  if (o.resume) write_pvd(o.out / "solution.pvd", p.outputs);  // the entries up to the checkpoint
   else record(0, 0.0), snapshot(0.0);
 
   const bool terminal = isatty(STDERR_FILENO);
