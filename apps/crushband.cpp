@@ -318,13 +318,14 @@ int run_verify(VerifyCommand c, const Build& build) {
 }
 
 // The library's errors as exit codes: 2 bad input, file or folder; 3 a material path that cannot
-// be followed; 4 an unstable run; 130 a study interrupted; 1 anything else.
+// be followed; 4 an unstable run; 130 or 143 a study interrupted by SIGINT or SIGTERM; 1 anything
+// else.
 int exit_code_of_error() {
   try {
     throw;
   } catch (const verification::StudyInterrupted& e) {
     std::cerr << "crushband: " << e.what() << "; the finished runs are kept, run the same command to continue\n";
-    return 130;
+    return io::exit_code_of_signal(e.signal_number);
   } catch (const scene::InputError& e) {
     std::cerr << "crushband: input error: " << e.what() << "\n";
     return 2;

@@ -76,3 +76,6 @@ set_tests_properties(e2e.client_outputs PROPERTIES LABELS e2e TIMEOUT 300)
 add_test(NAME long.paraview_render
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/paraview_render_long.sh $<TARGET_FILE:crushband> ${PROJECT_SOURCE_DIR}/cases)
 set_tests_properties(long.paraview_render PROPERTIES LABELS long TIMEOUT 600 SKIP_RETURN_CODE 77)
+
+add_test(NAME e2e.standalone COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/standalone.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(e2e.standalone PROPERTIES LABELS e2e TIMEOUT 60)

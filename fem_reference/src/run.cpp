@@ -12,7 +12,6 @@
 #include "crushband/fem/checkpoint.hpp"
 #include "crushband/fem/gradient_damage.hpp"
 #include "crushband/io/csv.hpp"
-#include "crushband/io/run_folder.hpp"
 #include "crushband/io/run_summary.hpp"
 #include "crushband/io/gnuplot.hpp"
 #include "crushband/io/interrupt.hpp"
@@ -257,29 +256,23 @@ io::RunRecord record_of(io::RunRecord r, const RunSummary& s) {
 }  // namespace
 
 RunSummary run(const scene::Scene& scene, const RunOptions& o) {
-  const auto start = clock::now();
-  using Use = io::RunFolder::Use;
-  const io::RunFolder folder(o.out, o.resume ? Use::resume : o.overwrite ? Use::overwrite : Use::fresh);
-  if (!o.resume) io::write_text_file(o.out / "scene.toml", scene.text);
-  const io::RunRecord record = io::start_run_record(o.out,
-                                                    {.solver = "fem",
-                                                     .scene_name = scene.name,
-                                                     .scene_file = scene.file.string(),
-                                                     .version = o.version,
-                                                     .commit = o.commit,
-                                                     .target_strain = scene.loading.final_strain},
-                                                    o.resume);
-  auto seconds = [&] { return std::chrono::duration<double>(clock::now() - start).count(); };
+  const io::OwnedRun owned({o.out, o.resume, o.overwrite, scene.text,
+                            {.solver = "fem",
+                             .scene_name = scene.name,
+                             .scene_file = scene.file.string(),
+                             .version = o.version,
+                             .commit = o.commit,
+                             .target_strain = scene.loading.final_strain}});
   RunSummary s;
   try {
     s = run_in_folder(scene, o);
   } catch (const std::exception& e) {
-    io::end_run_record_after_error(o.out, record, "failed", e, seconds());
+    owned.end_after_error(owned.record(), "failed", e);
     throw;
   }
   const std::string status = s.interrupted ? "interrupted" : s.stopped ? "stopped" : "finished";
   const std::string reason = s.interrupted ? "signal " + std::to_string(s.signal_number) : s.diagnostic;
-  io::end_run_record(o.out, record_of(record, s), status, reason, seconds());
+  owned.end(record_of(owned.record(), s), status, reason);
   return s;
 }
 

@@ -43,25 +43,29 @@ void write_run_record(const std::filesystem::path& file, const RunRecord& record
   write_text_file(file, j.dump(2) + "\n");
 }
 
-RunRecord start_run_record(const std::filesystem::path& dir, RunRecord identity, bool resume) {
-  const std::filesystem::path file = dir / "summary.json";
-  if (resume && std::filesystem::exists(file)) identity.wall_seconds = read_run_record(file).wall_seconds;
-  identity.status = "running", identity.reason.clear();
-  write_run_record(file, identity);
-  return identity;
+namespace {
+RunFolder::Use use_of(const OwnedRun::Start& s) {
+  return s.resume ? RunFolder::Use::resume : s.overwrite ? RunFolder::Use::overwrite : RunFolder::Use::fresh;
+}
+}  // namespace
+
+OwnedRun::OwnedRun(const Start& s) : folder_(s.dir, use_of(s)), started_(s.identity) {
+  if (!s.resume) write_text_file(s.dir / "scene.toml", s.scene_text);
+  const std::filesystem::path file = s.dir / "summary.json";
+  if (s.resume && std::filesystem::exists(file)) started_.wall_seconds = read_run_record(file).wall_seconds;
+  started_.status = "running", started_.reason.clear();
+  write_run_record(file, started_);
 }
 
-void end_run_record(const std::filesystem::path& dir, RunRecord r, const std::string& status, const std::string& reason,
-                    double seconds) {
+void OwnedRun::end(RunRecord r, const std::string& status, const std::string& reason) const {
   r.status = status, r.reason = reason;
-  r.wall_seconds += seconds;
-  write_run_record(dir / "summary.json", r);
+  r.wall_seconds = started_.wall_seconds + std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  write_run_record(folder_.dir() / "summary.json", r);
 }
 
-void end_run_record_after_error(const std::filesystem::path& dir, const RunRecord& r, const std::string& status,
-                                const std::exception& error, double seconds) {
+void OwnedRun::end_after_error(const RunRecord& r, const std::string& status, const std::exception& error) const {
   try {
-    end_run_record(dir, r, status, error.what(), seconds);
+    end(r, status, error.what());
   } catch (const std::exception&) {  // the error that stopped the run is the one to report
   }
 }

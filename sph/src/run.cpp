@@ -12,7 +12,6 @@
 #include <optional>
 
 #include "crushband/io/csv.hpp"
-#include "crushband/io/run_folder.hpp"
 #include "crushband/io/run_summary.hpp"
 #include "crushband/io/gnuplot.hpp"
 #include "crushband/io/hdf5.hpp"
@@ -314,32 +313,26 @@ io::RunRecord record_of(io::RunRecord r, const RunSummary& s) {
 }  // namespace
 
 RunSummary run(const scene::Scene& scene, const RunOptions& o) {
-  const auto start = clock::now();
-  using Use = io::RunFolder::Use;
-  const io::RunFolder folder(o.out, o.resume ? Use::resume : o.overwrite ? Use::overwrite : Use::fresh);
-  if (!o.resume) io::write_text_file(o.out / "scene.toml", scene.text);
-  const io::RunRecord record = io::start_run_record(o.out,
-                                                    {.solver = "sph",
-                                                     .scene_name = scene.name,
-                                                     .scene_file = scene.file.string(),
-                                                     .version = o.version,
-                                                     .commit = o.commit,
-                                                     .target_strain = scene.loading.final_strain},
-                                                    o.resume);
+  const io::OwnedRun owned({o.out, o.resume, o.overwrite, scene.text,
+                            {.solver = "sph",
+                             .scene_name = scene.name,
+                             .scene_file = scene.file.string(),
+                             .version = o.version,
+                             .commit = o.commit,
+                             .target_strain = scene.loading.final_strain}});
   RunSummary summary;
-  auto seconds = [&] { return std::chrono::duration<double>(clock::now() - start).count(); };
   try {
     run_in_folder(scene, o, summary);
   } catch (const std::exception& e) {
     const bool unstable = dynamic_cast<const Instability*>(&e) != nullptr;
-    io::end_run_record_after_error(o.out, record_of(record, summary), unstable ? "unstable" : "failed", e, seconds());
+    owned.end_after_error(record_of(owned.record(), summary), unstable ? "unstable" : "failed", e);
     throw;
   }
   const std::string status = summary.interrupted ? "interrupted" : summary.reached_end ? "finished" : "step_limit";
   const std::string reason = summary.interrupted ? "signal " + std::to_string(summary.stop_signal)
                              : summary.reached_end ? ""
                                                    : "stopped after " + std::to_string(o.max_steps) + " steps (--steps)";
-  io::end_run_record(o.out, record_of(record, summary), status, reason, seconds());
+  owned.end(record_of(owned.record(), summary), status, reason);
   return summary;
 }
 

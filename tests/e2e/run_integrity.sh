@@ -65,6 +65,13 @@ expect "--overwrite of a folder that holds no run" 2 "holds files but no crushba
 expect "--out ''" 2 "empty path" "$exe" run "$scene" --out "" --steps 5
 expect "a name with separators" 2 "plain file name" "$exe" run "$scene" --set 'name="../../../x"' --steps 5
 
+sed -e 's/^element_size = 0.5e-3 .*/element_size = 2.0e-3/' -e 's/^final_strain = 0.018 .*/final_strain = 0.001/' \
+  "$scene" > "$work/coarse_fem.toml"
+expect "an FEM run" 0 "finished" "$exe" fem "$work/coarse_fem.toml" --out "$work/fem" --no-figures
+[ "$(status_of "$work/fem")" = finished ] || fail "summary.json of a finished FEM run says $(status_of "$work/fem")"
+expect "an FEM run into a folder holding a run" 2 "holds a run already" \
+  "$exe" fem "$work/coarse_fem.toml" --out "$work/fem" --no-figures
+
 # --- Nothing written is half-trusted -------------------------------------------------------------
 size=$(stat -c %s "$work/a/checkpoint.h5")
 cp -r "$work/a" "$work/flipped"

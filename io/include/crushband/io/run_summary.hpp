@@ -2,9 +2,12 @@
 // summary.json: what a run folder holds and how its run ended, for scripts and the study cache
 // (docs/outputs.md). Written when the run starts (status "running": a run killed outright keeps
 // that) and again when it ends, each time whole (a temporary file renamed over the old one).
+#include <chrono>
 #include <exception>
 #include <filesystem>
 #include <string>
+
+#include "crushband/io/run_folder.hpp"
 
 namespace crushband::io {
 
@@ -30,16 +33,31 @@ void write_run_record(const std::filesystem::path& file, const RunRecord& record
 // Throws FormatError when the file is missing, not JSON or lacks a field.
 RunRecord read_run_record(const std::filesystem::path& file);
 
-// summary.json as a run starts, from the run's identity (solver, scene, version, commit, target):
-// status "running"; a resumed run keeps its earlier wall time, to which the end adds.
-RunRecord start_run_record(const std::filesystem::path& dir, RunRecord identity, bool resume);
-// summary.json as the run ends, with its measures already in `r`; `seconds` of this invocation.
-void end_run_record(const std::filesystem::path& dir, RunRecord r, const std::string& status, const std::string& reason,
-                    double seconds);
-// The same when the run ends with an error, which is what the caller must report: a record that
-// cannot be written then (the disk that is full) is left as it was.
-void end_run_record_after_error(const std::filesystem::path& dir, const RunRecord& r, const std::string& status,
-                                const std::exception& error, double seconds);
+// A run in its owned folder (RunFolder) with summary.json kept: the scene text written for a new
+// run, status "running" from the start, and the end's status written by end() or, when the run
+// throws, by end_after_error(). A resumed run adds its wall time to the earlier invocations'.
+class OwnedRun {
+ public:
+  struct Start {
+    std::filesystem::path dir;
+    bool resume = false, overwrite = false;
+    std::string scene_text;
+    RunRecord identity;  // solver, scene, version, commit, target strain
+  };
+  explicit OwnedRun(const Start& start);
+  // `measured` holds the run's measures; status and reason as RunRecord says.
+  void end(RunRecord measured, const std::string& status, const std::string& reason) const;
+  // The same when the run stops with `error`, which is what the caller goes on to report: a record
+  // that cannot be written then (the disk that is full) is left as it was.
+  void end_after_error(const RunRecord& measured, const std::string& status, const std::exception& error) const;
+  // The identity and earlier wall time, to fill with the measures for end().
+  const RunRecord& record() const { return started_; }
+
+ private:
+  RunFolder folder_;
+  RunRecord started_;
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+};
 
 // A small text file (a run's scene.toml) written whole or not at all: WriteError naming the file.
 void write_text_file(const std::filesystem::path& file, const std::string& text);

@@ -25,10 +25,13 @@ struct SuiteReport {
   std::vector<std::filesystem::path> files;
 };
 
-// Ctrl-C during a study: the runs finished so far are kept and reused by the next invocation.
+// Ctrl-C or SIGTERM during a study: the runs finished so far are kept and reused by the next
+// invocation, and the interrupted one resumes from its checkpoint.
 class StudyInterrupted : public std::runtime_error {
  public:
-  using std::runtime_error::runtime_error;
+  StudyInterrupted(const std::string& what, int signal_number)
+      : std::runtime_error(what), signal_number(signal_number) {}
+  int signal_number;  // SIGINT or SIGTERM
 };
 
 const std::vector<std::string>& suite_names();
