@@ -5,6 +5,14 @@ function(crushband_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
+# An end-to-end script run as `bash SCRIPT crushband cases/`, with its label and timeout in seconds
+# (further arguments: test properties, e.g. SKIP_RETURN_CODE 77).
+function(crushband_scene_script name script label timeout)
+  add_test(NAME ${name}
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/${script} $<TARGET_FILE:crushband> ${PROJECT_SOURCE_DIR}/cases)
+  set_tests_properties(${name} PROPERTIES LABELS ${label} TIMEOUT ${timeout} ${ARGN})
+endfunction()
+
 crushband_test(shared_material_tests
   shared_material/damage_test.cpp
   shared_material/cam_clay_test.cpp
@@ -46,36 +54,22 @@ crushband_test(sph_tests sph/kernel_test.cpp sph/neighbour_search_test.cpp sph/s
   sph/solver_test.cpp)
 target_link_libraries(sph_tests PRIVATE sph Boost::headers)
 
-add_test(NAME e2e.sph_scenes
-         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/sph_scenes.sh $<TARGET_FILE:crushband> ${PROJECT_SOURCE_DIR}/cases)
-set_tests_properties(e2e.sph_scenes PROPERTIES LABELS e2e TIMEOUT 600)
+crushband_scene_script(e2e.sph_scenes sph_scenes.sh e2e 600)
 
 crushband_test(fem_tests fem/fem_test.cpp)
 target_link_libraries(fem_tests PRIVATE fem_reference)
 
-add_test(NAME long.default_scene
-         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/default_scene_long.sh $<TARGET_FILE:crushband> ${PROJECT_SOURCE_DIR}/cases)
-set_tests_properties(long.default_scene PROPERTIES LABELS long TIMEOUT 3600)
+crushband_scene_script(long.default_scene default_scene_long.sh long 3600)
 
-add_test(NAME e2e.fem_run
-         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/fem_run.sh $<TARGET_FILE:crushband> ${PROJECT_SOURCE_DIR}/cases)
-set_tests_properties(e2e.fem_run PROPERTIES LABELS e2e TIMEOUT 300)
+crushband_scene_script(e2e.fem_run fem_run.sh e2e 300)
 
-add_test(NAME e2e.run_integrity
-         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/run_integrity.sh $<TARGET_FILE:crushband> ${PROJECT_SOURCE_DIR}/cases)
-set_tests_properties(e2e.run_integrity PROPERTIES LABELS e2e TIMEOUT 300)
+crushband_scene_script(e2e.run_integrity run_integrity.sh e2e 300)
 
-add_test(NAME e2e.fem_resume
-         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/fem_resume.sh $<TARGET_FILE:crushband> ${PROJECT_SOURCE_DIR}/cases)
-set_tests_properties(e2e.fem_resume PROPERTIES LABELS e2e TIMEOUT 300)
+crushband_scene_script(e2e.fem_resume fem_resume.sh e2e 300)
 # The outputs in other clients: meshio reads the SPH and FEM series; ParaView (not in CI) draws
 # the damage map with its default reader, and the test skips where ParaView is missing.
-add_test(NAME e2e.client_outputs
-         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/client_outputs.sh $<TARGET_FILE:crushband> ${PROJECT_SOURCE_DIR}/cases)
-set_tests_properties(e2e.client_outputs PROPERTIES LABELS e2e TIMEOUT 300)
-add_test(NAME long.paraview_render
-         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/paraview_render_long.sh $<TARGET_FILE:crushband> ${PROJECT_SOURCE_DIR}/cases)
-set_tests_properties(long.paraview_render PROPERTIES LABELS long TIMEOUT 600 SKIP_RETURN_CODE 77)
+crushband_scene_script(e2e.client_outputs client_outputs.sh e2e 300)
+crushband_scene_script(long.paraview_render paraview_render_long.sh long 600 SKIP_RETURN_CODE 77)
 
 add_test(NAME e2e.standalone COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/standalone.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(e2e.standalone PROPERTIES LABELS e2e TIMEOUT 60)
