@@ -79,6 +79,26 @@ std::vector<int> mirror_partners(const sph::Particles& p, double delta) {
   return partner;
 }
 
+// A free elastic 12 × 12 body whose velocity is prescribed before every step as v = field(x − c), c
+// its centre: linear fields, so the kinematics (and with the kernel correction, L) are known.
+template <class Field>
+void prescribe(Solver& s, long steps, const Field& field) {
+  const sph::Particles& p = s.particles();
+  const Eigen::Vector2d centre(0.0, 0.5 * s.specimen().height);
+  for (long k = 0; k < steps; ++k) {
+    for (int i = 0; i < int(p.domain); ++i) s.velocities().col(i) = field(Eigen::Vector2d(p.x.col(i) - centre));
+    s.step();
+  }
+}
+
+// The domain particle nearest to the point.
+int nearest(const sph::Particles& p, const Eigen::Vector2d& point) {
+  int best = 0;
+  for (int i = 0; i < int(p.domain); ++i)
+    if ((p.x.col(i) - point).norm() < (p.x.col(best) - point).norm()) best = i;
+  return best;
+}
+
 }  // namespace
 
 TEST(Solver, TimeStepAndWaveSpeed) {
@@ -279,6 +299,66 @@ TEST(Solver, ResumeFromCheckpointReproducesTheUninterruptedRun) {
   first.write_checkpoint(file);
   EXPECT_THROW(wrong.read_checkpoint(file), std::runtime_error);
   std::filesystem::remove(file);
+}
+
+// Uniform compression v = −ε̇ (x − c) imposed on a free body: the interior density follows the
+// volume change, ρ/ρ0 = V0/V, with V/V0 from the distances between interior particles 4Δ apart
+// (a uniform scaling there). Two errors: the explicit update of ρ, ∝ 1/steps, and the free-surface
+// forces, which move x by a·Δt² beyond the prescribed v that ρ̇ sees, ∝ steps (measured 0.24 %,
+// 0.05 %, 12.7 % of the change at 20, 50, 1000 steps for 1 % shortening each way). At 50 steps the
+// bound is 1 % of the change ρ/ρ0 − 1 ≈ 2 %; a flipped sign of ρ̇ is off by 200 %.
+TEST(Solver, DensityFollowsTheVolumeUnderUniformCompression) {
+  scene::Scene sc = elastic_block(12, 12);
+  Solver s(sc, sph::generate_specimen(sc.geometry, sc.sph->spacing, 0));
+  const sph::Particles& p = s.particles();
+  const double delta = sc.sph->spacing, mid = 0.5 * s.specimen().height;
+  const int left = nearest(p, {-2.5 * delta, mid}), right = nearest(p, {1.5 * delta, mid});
+  const int low = nearest(p, {-0.5 * delta, mid - 2.5 * delta}), high = nearest(p, {-0.5 * delta, mid + 1.5 * delta});
+  const int centre = nearest(p, {-0.5 * delta, mid - 0.5 * delta});
+  auto area = [&] { return (p.x(0, right) - p.x(0, left)) * (p.x(1, high) - p.x(1, low)); };
+  const double area0 = area(), rho0 = p.rho[centre];
+  const double rate = 0.01 / (50 * s.time_step());  // 1 % shortening each way over 50 steps
+  prescribe(s, 50, [&](const Eigen::Vector2d& r) { return Eigen::Vector2d(-rate * r); });
+  const double expected = area0 / area() - 1.0, measured = p.rho[centre] / rho0 - 1.0;
+  std::printf("rho/rho0 - 1 = %.6e, V0/V - 1 = %.6e (%.3f %% apart)\n", measured, expected,
+              100 * (measured / expected - 1.0));
+  EXPECT_GT(expected, 0.019);  // it was compressed
+  EXPECT_NEAR(measured / expected, 1.0, 0.01);
+}
+
+// Objectivity (docs/model.md §3): a free body given a deviatoric stress by pure shear, then spun
+// rigidly through a quarter turn, v = ω × (x − c). With the kernel correction L is exact for these
+// linear fields, so the stress changes only by the Jaumann rotation: p is kept to round-off, and
+// σ turns into QσQᵀ. The explicit update T + WT − TW grows the deviator by √(1 + (2ωΔt)²) per step,
+// so q drifts by about 2 θ ωΔt = 3.1e-3 after θ = π/2 at ωΔt = 1e-3: the bounds are 5e-3 of q.
+TEST(Solver, RigidSpinRotatesTheStressObjectively) {
+  scene::Scene sc = elastic_block(12, 12);
+  sc.sph->kernel_correction = true;
+  Solver s(sc, sph::generate_specimen(sc.geometry, sc.sph->spacing, 0));
+  const double shear = 1e-3 / (200 * s.time_step());  // ε_xx = −ε_yy = 1e-3 over 200 steps
+  prescribe(s, 200, [&](const Eigen::Vector2d& r) { return Eigen::Vector2d(shear * r.x(), -shear * r.y()); });
+  const sph::Particles& p = s.particles();
+  const std::vector<material::Tensor2> before = p.stress;
+  const double omega = 1e-3 / s.time_step(), turn = 0.5 * std::numbers::pi;
+  const long steps = std::lround(turn / (omega * s.time_step()));
+  prescribe(s, steps, [&](const Eigen::Vector2d& r) { return Eigen::Vector2d(-omega * r.y(), omega * r.x()); });
+  const double angle = omega * s.time_step() * double(steps);
+  material::Tensor2 Q = material::Tensor2::Identity();
+  Q.topLeftCorner<2, 2>() = Eigen::Rotation2Dd(angle).toRotationMatrix();
+  double pressure = 0.0, von_mises = 0.0, rotated = 0.0, q0 = 0.0;
+  for (int i = 0; i < int(p.domain); ++i) {
+    const material::Tensor2& s0 = before[std::size_t(i)];
+    q0 = std::max(q0, material::von_mises(s0));
+    pressure = std::max(pressure, std::abs(material::mean(p.stress[i]) - material::mean(s0)));
+    von_mises = std::max(von_mises, std::abs(material::von_mises(p.stress[i]) - material::von_mises(s0)));
+    rotated = std::max(rotated, (p.stress[i] - Q * s0 * Q.transpose()).norm());
+  }
+  std::printf("after %.4f rad in %ld steps, of q0 = %.4e Pa: |dp| %.2e, |dq| %.2e, |sigma - Q sigma0 Q^T| %.2e\n",
+              angle, steps, q0, pressure / q0, von_mises / q0, rotated / q0);
+  EXPECT_GT(q0, 1e6);  // a deviatoric stress, 2G·2e-3 ≈ 1.4 MPa in the von Mises norm
+  EXPECT_LT(pressure, 1e-9 * q0);
+  EXPECT_LT(von_mises, 5e-3 * q0);
+  EXPECT_LT(rotated, 5e-3 * q0);
 }
 
 TEST(Solver, NonFiniteVelocityStopsWithStepParticleAndQuantity) {
