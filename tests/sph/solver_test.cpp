@@ -1,6 +1,7 @@
 // The SPH solver (docs/model.md §3–4) on small specimens: invariants (rest under matching
-// confinement, energy, momentum, mirror symmetry), the elastic plane-strain stiffness, platen
-// force balance, localisation in the neck, resume, and the instability diagnostics.
+// confinement, energy, momentum, mirror symmetry), continuity and objectivity under prescribed
+// motion, the elastic plane-strain stiffness, platen force balance, localisation in the neck,
+// resume, and the instability diagnostics.
 #include <gtest/gtest.h>
 
 #include <cmath>
