@@ -90,14 +90,16 @@ CaseResult run_case(const StudyCase& c, const SuiteOptions& o) {
   else {
     // A run stopped short of its summary (Ctrl-C, SIGTERM, a crash) continues from its checkpoint.
     const bool resume = same_scene && fs::exists(r.dir / (c.fem ? "checkpoint" : "checkpoint.h5"));
-    if (!resume) fs::remove_all(r.dir);
+    // Otherwise the run replaces the folder's, under the folder's lock: never one that another
+    // study is writing.
+    const bool overwrite = !resume;
     if (c.fem) {
-      const fem::RunSummary f = fem::run(s, {r.dir, o.figures, o.version, 0, false, resume});
+      const fem::RunSummary f = fem::run(s, {r.dir, o.figures, o.version, 0, false, resume, overwrite});
       if (f.interrupted) throw StudyInterrupted("interrupted in " + r.dir.string(), f.signal_number);
       r.wall_seconds = f.wall_seconds, r.peak = f.peak_differential_stress, r.strain_at_peak = f.strain_at_peak;
       r.final_strain = f.final_strain, r.steps = f.steps, r.size = long(f.dofs), r.stopped = f.stopped;
     } else {
-      const sph::RunSummary p = sph::run(s, {r.dir, resume, -1, o.figures, o.version});
+      const sph::RunSummary p = sph::run(s, {r.dir, resume, -1, o.figures, o.version, overwrite});
       if (p.interrupted) throw StudyInterrupted("interrupted in " + r.dir.string(), p.stop_signal);
       r.wall_seconds = p.wall_seconds, r.peak = p.peak_differential_stress, r.strain_at_peak = p.strain_at_peak;
       r.final_strain = p.final_strain, r.steps = p.steps, r.size = p.domain_particles;
