@@ -104,18 +104,18 @@ int run_sph_run(const SphRunCommand& c, const Build& build) {
   const fs::path out = output_folder(c.a.resume, c.a.out, s, false);
   const bool figures = s.output.figures && !c.a.no_figures;
   const auto r = sph::run(s, {out, resume, c.steps, figures, build.version, c.a.overwrite, build.commit});
-    std::cout << (r.interrupted ? "interrupted" : r.reached_end ? "finished" : "stopped after --steps") << ": "
-              << s.name << ", " << r.domain_particles
-              << " specimen + " << r.particles - r.domain_particles << " platen particles, " << r.steps
-              << " steps to gamma_a = " << 100.0 * r.final_strain << " %, " << r.wall_seconds << " s\n"
-              << "peak q_d = " << r.peak_differential_stress * 1e-6 << " MPa at gamma_a = " << 100.0 * r.strain_at_peak
-              << " %; largest Ekin/Wext at an output " << r.max_quasi_static << "\n"
-              << "wrote " << out.string() << "/{curve.csv, particles.h5, particles.xdmf, checkpoint.h5"
-              << (figures ? ", force_strain.png, final_state.png, bands.png, each with its .pdf and .gp" : "") << "}\n";
-    if (r.interrupted) {
-      std::cout << "continue with: crushband run --resume " << out.string() << "\n";
-      return io::exit_code_of_signal(r.stop_signal);
-    }
+  std::cout << (r.interrupted ? "interrupted" : r.reached_end ? "finished" : "stopped after --steps") << ": "
+            << s.name << ", " << r.domain_particles
+            << " specimen + " << r.particles - r.domain_particles << " platen particles, " << r.steps
+            << " steps to gamma_a = " << 100.0 * r.final_strain << " %, " << r.wall_seconds << " s\n"
+            << "peak q_d = " << r.peak_differential_stress * 1e-6 << " MPa at gamma_a = " << 100.0 * r.strain_at_peak
+            << " %; largest Ekin/Wext at an output " << r.max_quasi_static << "\n"
+            << "wrote " << out.string() << "/{curve.csv, particles.h5, particles.xdmf, checkpoint.h5"
+            << (figures ? ", force_strain.png, final_state.png, bands.png, each with its .pdf and .gp" : "") << "}\n";
+  if (r.interrupted) {
+    std::cout << "continue with: crushband run --resume " << out.string() << "\n";
+    return io::exit_code_of_signal(r.stop_signal);
+  }
   return 0;
 }
 
@@ -140,22 +140,22 @@ int run_fem_run(const FemRunCommand& c, const Build& build) {
   const bool figures = s.output.figures && !c.a.no_figures;
   const auto r =
       fem::run(s, {out, figures, build.version, c.threads, c.verbose, resume, c.a.overwrite, build.commit});
-    std::cout << (r.interrupted ? "interrupted" : r.stopped ? "stopped" : "finished") << ": " << s.name << " (FEM), "
-              << r.cells << " cells, " << r.dofs << " dofs, " << r.steps << " load steps (" << r.cuts << " cuts), "
-              << r.newton_iterations << " Newton iterations, gamma_a = " << 100.0 * r.final_strain << " %, "
-              << r.wall_seconds << " s\n"
-              << "peak q_d = " << r.peak_differential_stress * 1e-6 << " MPa at gamma_a = " << 100.0 * r.strain_at_peak
-              << " %\n"
-              << "wrote " << out.string() << "/{curve.csv, solution.pvd, solution_*.vtu, final_cells.csv, checkpoint"
-              << (figures ? ", force_strain.png, final_state.png, each with its .pdf and .gp" : "") << "}\n";
-    if (r.interrupted) {
-      std::cout << "continue with: crushband fem --resume " << out.string() << "\n";
-      return io::exit_code_of_signal(r.signal_number);
-    }
-    if (r.stopped) {
-      std::cerr << "crushband: FEM stopped: " << r.diagnostic << " (the curve is kept)\n";
-      return 5;
-    }
+  std::cout << (r.interrupted ? "interrupted" : r.stopped ? "stopped" : "finished") << ": " << s.name << " (FEM), "
+            << r.cells << " cells, " << r.dofs << " dofs, " << r.steps << " load steps (" << r.cuts << " cuts), "
+            << r.newton_iterations << " Newton iterations, gamma_a = " << 100.0 * r.final_strain << " %, "
+            << r.wall_seconds << " s\n"
+            << "peak q_d = " << r.peak_differential_stress * 1e-6 << " MPa at gamma_a = " << 100.0 * r.strain_at_peak
+            << " %\n"
+            << "wrote " << out.string() << "/{curve.csv, solution.pvd, solution_*.vtu, final_cells.csv, checkpoint"
+            << (figures ? ", force_strain.png, final_state.png, each with its .pdf and .gp" : "") << "}\n";
+  if (r.interrupted) {
+    std::cout << "continue with: crushband fem --resume " << out.string() << "\n";
+    return io::exit_code_of_signal(r.signal_number);
+  }
+  if (r.stopped) {
+    std::cerr << "crushband: FEM stopped: " << r.diagnostic << " (the curve is kept)\n";
+    return 5;
+  }
   return 0;
 }
 
@@ -232,23 +232,21 @@ void add_bandwidth(CLI::App& app, BandwidthCommand& c, CLI::App*& sub) {
 }
 
 int run_bandwidth(const BandwidthCommand& c) {
-  const fs::path& band_dir = c.dir;
-  const std::vector<double>& band_x = c.x;
-    double sum = 0.0;
-    int found = 0;
-    for (const auto& b : verification::band_widths_of_run(band_dir, band_x)) {
-      if (!b.fit.found) {
-        std::cout << "x = " << b.x * 1e3 << " mm: no plastic strain on this section\n";
-        continue;
-      }
-      std::cout << "x = " << b.x * 1e3 << " mm: FWHM " << b.fit.fwhm * 1e3 << " mm, centre y = " << b.fit.centre * 1e3
-                << " mm, peak eps_acc^p " << b.fit.amplitude << ", rms misfit " << b.fit.rms_misfit
-                << "; with a baseline: FWHM " << b.with_baseline.fwhm * 1e3 << " mm, baseline "
-                << b.with_baseline.baseline << ", rms misfit " << b.with_baseline.rms_misfit << "\n";
-      sum += b.fit.fwhm;
-      ++found;
+  double sum = 0.0;
+  int found = 0;
+  for (const auto& b : verification::band_widths_of_run(c.dir, c.x)) {
+    if (!b.fit.found) {
+      std::cout << "x = " << b.x * 1e3 << " mm: no plastic strain on this section\n";
+      continue;
     }
-    if (found) std::cout << "mean FWHM over " << found << " sections: " << sum / found * 1e3 << " mm\n";
+    std::cout << "x = " << b.x * 1e3 << " mm: FWHM " << b.fit.fwhm * 1e3 << " mm, centre y = " << b.fit.centre * 1e3
+              << " mm, peak eps_acc^p " << b.fit.amplitude << ", rms misfit " << b.fit.rms_misfit
+              << "; with a baseline: FWHM " << b.with_baseline.fwhm * 1e3 << " mm, baseline "
+              << b.with_baseline.baseline << ", rms misfit " << b.with_baseline.rms_misfit << "\n";
+    sum += b.fit.fwhm;
+    ++found;
+  }
+  if (found) std::cout << "mean FWHM over " << found << " sections: " << sum / found * 1e3 << " mm\n";
   return 0;
 }
 
@@ -264,20 +262,19 @@ void add_compare(CLI::App& app, CompareCommand& c, CLI::App*& sub) {
   sub->add_option("--plot", c.plot, "PNG with both curves (gnuplot)");
 }
 
-int run_compare(const CompareCommand& cmd) {
-  const fs::path &compare_a = cmd.a, &compare_b = cmd.b, &compare_plot = cmd.plot;
-  const auto c = verification::compare_curves(verification::read_curve(compare_a), verification::read_curve(compare_b));
-    std::cout << "peak q_d: A " << c.peak_a * 1e-6 << " MPa at gamma_a = " << 100.0 * c.strain_at_peak_a << " %, B "
-              << c.peak_b * 1e-6 << " MPa at " << 100.0 * c.strain_at_peak_b << " %; (A - B)/B = "
-              << 100.0 * c.relative_peak_difference << " %\n"
-              << "RMS distance over gamma_a = " << 100.0 * c.common_from << " ... " << 100.0 * c.common_to
-              << " %: " << c.rms_distance * 1e-6 << " MPa\n";
-    if (!compare_plot.empty()) {
-      // Run folders name the curves.
-      auto label = [](const fs::path& csv) { return io::plain_text(fs::absolute(csv).parent_path().filename().string()); };
-      verification::plot_curves(compare_plot, compare_a, label(compare_a), compare_b, label(compare_b));
-      std::cout << "wrote " << compare_plot.string() << "\n";
-    }
+int run_compare(const CompareCommand& c) {
+  const auto cmp = verification::compare_curves(verification::read_curve(c.a), verification::read_curve(c.b));
+  std::cout << "peak q_d: A " << cmp.peak_a * 1e-6 << " MPa at gamma_a = " << 100.0 * cmp.strain_at_peak_a << " %, B "
+            << cmp.peak_b * 1e-6 << " MPa at " << 100.0 * cmp.strain_at_peak_b << " %; (A - B)/B = "
+            << 100.0 * cmp.relative_peak_difference << " %\n"
+            << "RMS distance over gamma_a = " << 100.0 * cmp.common_from << " ... " << 100.0 * cmp.common_to
+            << " %: " << cmp.rms_distance * 1e-6 << " MPa\n";
+  if (!c.plot.empty()) {
+    // Run folders name the curves.
+    auto label = [](const fs::path& csv) { return io::plain_text(fs::absolute(csv).parent_path().filename().string()); };
+    verification::plot_curves(c.plot, c.a, label(c.a), c.b, label(c.b));
+    std::cout << "wrote " << c.plot.string() << "\n";
+  }
   return 0;
 }
 

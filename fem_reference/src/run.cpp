@@ -174,6 +174,18 @@ RunSummary summary_of(const GradientDamageSolver& solver, const RunProgress& p, 
   return summary;
 }
 
+// One row of curve.csv after a converged load step, and the peak so far.
+void record_curve_row(io::CsvWriter& curve, const GradientDamageSolver& solver, RunProgress& p, int iterations,
+                      double load_step) {
+  const Measures m = solver.measures();
+  curve.row({double(p.path.steps), m.axial_strain, m.axial_force, m.axial_stress, m.differential_stress, m.von_mises,
+             m.bottom_force, m.face_force, m.max_damage, double(iterations), load_step});
+  if (m.differential_stress > p.peak_differential_stress) {
+    p.peak_differential_stress = m.differential_stress;
+    p.strain_at_peak = m.axial_strain;
+  }
+}
+
 using clock = std::chrono::steady_clock;
 
 // The run in its folder: the solver, its curve, VTU series and checkpoints, load step by load step.
@@ -193,15 +205,7 @@ RunSummary run_in_folder(const scene::Scene& scene, const RunOptions& o) {
   // A resumed curve drops the rows written after its checkpoint.
   io::CsvWriter curve = o.resume ? io::CsvWriter(o.out / "curve.csv", curve_columns, double(p.path.steps))
                                  : io::CsvWriter(o.out / "curve.csv", curve_columns);
-  auto record = [&](int iterations, double load_step) {
-    const Measures m = solver.measures();
-    curve.row({double(p.path.steps), m.axial_strain, m.axial_force, m.axial_stress, m.differential_stress,
-               m.von_mises, m.bottom_force, m.face_force, m.max_damage, double(iterations), load_step});
-    if (m.differential_stress > p.peak_differential_stress) {
-      p.peak_differential_stress = m.differential_stress;
-      p.strain_at_peak = m.axial_strain;
-    }
-  };
+  auto record = [&](int iterations, double load_step) { record_curve_row(curve, solver, p, iterations, load_step); };
   auto snapshot = [&](double strain) {
     const std::string name = "solution_" + std::to_string(p.outputs.size()) + ".vtu";
     solver.write_vtu(o.out / name);

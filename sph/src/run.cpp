@@ -218,40 +218,36 @@ void summarise_kept_curve(const std::filesystem::path& curve_csv, RunSummary& su
 
 using clock = std::chrono::steady_clock;
 
-// The run in its folder: the solver, its curve, snapshots and checkpoints, step by step.
-void run_in_folder(const scene::Scene& scene, const RunOptions& o, RunSummary& summary) {
-  const auto start = clock::now();
-  const std::filesystem::path checkpoint = o.out / "checkpoint.h5";
-  Solver solver(scene);
-  if (o.resume) solver.read_checkpoint(checkpoint);
-  const Particles& p = solver.particles();
-  summary.particles = long(p.x.cols());
-  summary.domain_particles = p.domain;
-
+void warn_if_gradient_form_amplifies_noise(const Solver& solver, const scene::Scene& scene) {
   if (const double f = solver.gradient_checkerboard_factor(); f < 0.0)
     std::cerr << "crushband: warning: " << scene.file.string() << ": with this l the gradient form (Eq. 33) "
               << (f < -1.0 ? "amplifies" : "flips the sign of") << " particle-scale noise in ε_eq (factor " << f
               << " on the checkerboard mode; keep l below about 0.6Δ at k_h = 1.5, or use the integral model)\n";
+}
 
-  io::CsvWriter curve = o.resume ? io::CsvWriter(o.out / "curve.csv", curve_columns, double(solver.step_count()))
-                                    : io::CsvWriter(o.out / "curve.csv", curve_columns);
-  io::ParticleSnapshots snapshots =
-      o.resume ? io::ParticleSnapshots(o.out / "particles.h5", solver.step_count())
-               : io::ParticleSnapshots(o.out / "particles.h5", scene.text, o.version);
-  SnapshotFields fields(std::size_t(p.x.cols()));
-  if (o.resume) summarise_kept_curve(o.out / "curve.csv", summary);
+// The curve, the snapshots and the checkpoint of a run, with at most one curve row and one
+// snapshot per step (a resumed run already holds its checkpoint's).
+class RunOutputs {
+ public:
+  RunOutputs(const scene::Scene& scene, const RunOptions& o, const Solver& solver, RunSummary& summary)
+      : curve_(o.resume ? io::CsvWriter(o.out / "curve.csv", curve_columns, double(solver.step_count()))
+                        : io::CsvWriter(o.out / "curve.csv", curve_columns)),
+        snapshots_(o.resume ? io::ParticleSnapshots(o.out / "particles.h5", solver.step_count())
+                            : io::ParticleSnapshots(o.out / "particles.h5", scene.text, o.version)),
+        fields_(std::size_t(solver.particles().x.cols())),
+        checkpoint_(o.out / "checkpoint.h5"),
+        last_row_(o.resume ? solver.step_count() : -1),
+        last_snapshot_(last_row_) {
+    if (o.resume) summarise_kept_curve(o.out / "curve.csv", summary);
+  }
 
-  const scene::SphSettings& sph = *scene.sph;
-  const long total = solver.step_count() + solver.steps_to_finish();
-  const long curve_every = std::max(1L, long(double(total) * sph.output_interval / scene.loading.final_strain / 20.0));
-  const long snapshot_every = std::max(1L, long(double(total) * sph.output_interval / scene.loading.final_strain));
-  // Each step has at most one curve row and one snapshot: a resumed run holds its checkpoint's.
-  long last_row = o.resume ? solver.step_count() : -1, last_snapshot = last_row;
-  auto record = [&](bool snapshot) {
+  // A curve row with the summary's peak and largest E_kin/W_ext; with `snapshot`, also the
+  // particle snapshot and a checkpoint.
+  void record(const Solver& solver, RunSummary& summary, bool snapshot) {
     const Measures m = solver.measures();
-    if (solver.step_count() != last_row) {
-      curve.row(curve_row(solver, m));
-      last_row = summary.steps = solver.step_count();
+    if (solver.step_count() != last_row_) {
+      curve_.row(curve_row(solver, m));
+      last_row_ = summary.steps = solver.step_count();
       summary.final_strain = m.axial_strain;
       if (m.differential_stress > summary.peak_differential_stress) {
         summary.peak_differential_stress = m.differential_stress;
@@ -259,14 +255,39 @@ void run_in_folder(const scene::Scene& scene, const RunOptions& o, RunSummary& s
       }
       summary.max_quasi_static = std::max(summary.max_quasi_static, m.quasi_static);
     }
-    if (snapshot && solver.step_count() != last_snapshot) {
-      fields.write(snapshots, solver);
-      solver.write_checkpoint(checkpoint);
-      last_snapshot = solver.step_count();
+    if (snapshot && solver.step_count() != last_snapshot_) {
+      fields_.write(snapshots_, solver);
+      solver.write_checkpoint(checkpoint_);
+      last_snapshot_ = solver.step_count();
     }
-  };
-  record(true);
+  }
 
+  // The state that went unstable, for diagnosis; the checkpoint stays at the last good output.
+  void snapshot_unstable(const Solver& solver) { fields_.write(snapshots_, solver); }
+
+ private:
+  io::CsvWriter curve_;
+  io::ParticleSnapshots snapshots_;
+  SnapshotFields fields_;
+  std::filesystem::path checkpoint_;
+  long last_row_, last_snapshot_;
+};
+
+// The run in its folder: the solver, its curve, snapshots and checkpoints, step by step.
+void run_in_folder(const scene::Scene& scene, const RunOptions& o, RunSummary& summary) {
+  const auto start = clock::now();
+  Solver solver(scene);
+  if (o.resume) solver.read_checkpoint(o.out / "checkpoint.h5");
+  summary.particles = long(solver.particles().x.cols());
+  summary.domain_particles = solver.particles().domain;
+  warn_if_gradient_form_amplifies_noise(solver, scene);
+  RunOutputs outputs(scene, o, solver, summary);
+  outputs.record(solver, summary, true);
+
+  const scene::SphSettings& sph = *scene.sph;
+  const long total = solver.step_count() + solver.steps_to_finish();
+  const long curve_every = std::max(1L, long(double(total) * sph.output_interval / scene.loading.final_strain / 20.0));
+  const long snapshot_every = std::max(1L, long(double(total) * sph.output_interval / scene.loading.final_strain));
   std::optional<io::InterruptGuard> interrupt(std::in_place);
   const long first_step = solver.step_count();
   ProgressLine progress(first_step, o.max_steps < 0 ? solver.steps_to_finish()
@@ -275,8 +296,7 @@ void run_in_folder(const scene::Scene& scene, const RunOptions& o, RunSummary& s
     while (!solver.finished() && (o.max_steps < 0 || solver.step_count() - first_step < o.max_steps)) {
       solver.step();
       const long n = solver.step_count();
-      const bool snapshot = n % snapshot_every == 0;
-      if (snapshot || n % curve_every == 0) record(snapshot);
+      if (n % snapshot_every == 0 || n % curve_every == 0) outputs.record(solver, summary, n % snapshot_every == 0);
       if (interrupt->requested()) {
         summary.interrupted = true;
         summary.stop_signal = interrupt->signal_number();
@@ -285,14 +305,13 @@ void run_in_folder(const scene::Scene& scene, const RunOptions& o, RunSummary& s
       progress.update(solver);
     }
   } catch (const Instability&) {
-    // Keep the state that went unstable for diagnosis; the checkpoint stays at the last good output.
-    fields.write(snapshots, solver);
+    outputs.snapshot_unstable(solver);
     progress.finish(solver);
     throw;
   }
   interrupt.reset();
   progress.finish(solver);
-  record(true);
+  outputs.record(solver, summary, true);
   write_final_particles(o.out / "final_particles.csv", solver);
   if (o.figures) write_figures(o.out, scene, solver.measures().axial_strain);
   summary.steps = solver.step_count();
