@@ -88,8 +88,12 @@ TEST(Objectivity, RotatedStateUnderRotatedIncrementGivesRotatedStress) {
       const State sr = rotated(s, q);
       const Update ur = local_step(p, r.options, sr, q * e * q.transpose());
       ASSERT_EQ(ur.status, UpdateStatus::ok) << r.label;
-      const Tensor2 expected = q * u.state.stress * q.transpose();
-      const double err = std::max({(ur.state.stress - expected).norm() / expected.norm(),
+      auto rotation_error = [&](const Tensor2& got, const Tensor2& original) {
+        return (got - q * original * q.transpose()).norm() / original.norm();
+      };
+      const double err = std::max({rotation_error(ur.state.stress, u.state.stress),
+                                   rotation_error(ur.state.elastic_strain, u.state.elastic_strain),
+                                   rotation_error(ur.state.plastic_strain, u.state.plastic_strain),
                                    relative(mean(ur.state.stress), mean(u.state.stress)),
                                    relative(von_mises(ur.state.stress), von_mises(u.state.stress)),
                                    relative(ur.state.damage, u.state.damage), relative(ur.state.pc, u.state.pc),
