@@ -5,6 +5,7 @@ add_library(shared_material
   src/damage.cpp
   src/cam_clay.cpp
   src/material_point.cpp
+  src/damage_driver.cpp
   src/bifurcation.cpp)
 add_library(crushband::shared_material ALIAS shared_material)
 crushband_package_library(shared_material)

@@ -19,7 +19,8 @@ crushband_test(shared_material_tests
   shared_material/tangent_test.cpp
   shared_material/bifurcation_test.cpp
   shared_material/crushing_test.cpp
-  shared_material/extremes_test.cpp)
+  shared_material/extremes_test.cpp
+  shared_material/damage_driver_test.cpp)
 target_link_libraries(shared_material_tests PRIVATE shared_material Boost::headers)
 
 crushband_test(io_tests io/gnuplot_test.cpp)

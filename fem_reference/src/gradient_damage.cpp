@@ -345,14 +345,6 @@ struct GradientDamageSolver::Impl {
     return kappa_n + (nonlocal - kappa_n) * slope;
   }
 
-  // ε_eq of the current iterate: of εᵖ_n+1 for the plastic driver (fully implicit, docs/model.md §5),
-  // of the driver's total strain otherwise.
-  double source(const material::Parameters& p, const material::State& n, const material::Update& u,
-                const Tensor2& strain) const {
-    return options.driver == material::DamageDriver::plastic ? material::equivalent_strain(p, u.state.plastic_strain)
-                                                             : material::local_equivalent_strain(p, options, n, strain);
-  }
-
   struct PointResult {
     material::Update update;
     double source = 0.0;
@@ -372,50 +364,25 @@ struct GradientDamageSolver::Impl {
       return r;
     }
     if (!gradient) {
-      // Local: ε̄ = ε_eq(driving strain of the last converged state or this strain); its
-      // derivative enters the tangent directly (as the material-point driver does).
-      const double eq = material::local_equivalent_strain(p, options, n, strain);
+      // Local: ε̄ = ε_eq of the driver's strain before the update; its derivative enters the
+      // tangent directly (as the material-point driver does).
+      const material::DrivingStrain eq = material::equivalent_strain_before_update(p, options, n, strain);
       double slope;
-      const double kappa_input = relaxed(eq, n.kappa, slope);
+      const double kappa_input = relaxed(eq.value, n.kappa, slope);
       r.update = material::update(p, options, n, strain, kappa_input, true);
-      if (options.driver != material::DamageDriver::plastic) {
-        const Tensor2 driving = material::damage_driving_strain(options, n, strain);
-        const Mandel g = material::to_mandel(material::equivalent_strain_gradient(p, driving));
-        r.update.tangent += slope * r.update.dstress_dnonlocal * g.transpose();
-      }
-      r.source = eq;
+      r.update.tangent += slope * r.update.dstress_dnonlocal * eq.dstrain.transpose();
+      r.source = eq.value;
       return r;
     }
     double slope;
     const double kappa_input = relaxed(nonlocal_field, n.kappa, slope);
     r.update = material::update(p, options, n, strain, kappa_input, true);
     r.dstress_dnonlocal = slope * r.update.dstress_dnonlocal;
-    r.source = source(p, n, r.update, strain);
-    if (options.driver == material::DamageDriver::plastic) {
-      // ∂ε_eq(εᵖ)/∂ε and ∂/∂ε̄ by central differences of the update (εᵖ has no closed form).
-      if (r.update.state.plastic || n.plastic) {
-        const double h_strain = 1e-7 * std::max(1e-3, strain.norm()), h_nonlocal = 1e-7 * std::max(1e-4, nonlocal_field);
-        for (int c : {0, 1, 5}) {  // the in-plane components xx, yy, xy
-          Mandel e = Mandel::Zero();
-          e(c) = h_strain;
-          const Tensor2 de = material::from_mandel(e);
-          const double plus = source(p, n, material::update(p, options, n, strain + de, kappa_input, false), strain);
-          const double minus = source(p, n, material::update(p, options, n, strain - de, kappa_input, false), strain);
-          r.dsource_dstrain(c) = (plus - minus) / (2.0 * h_strain);
-        }
-        double s1, s2;
-        const double plus = source(p, n,
-                                   material::update(p, options, n, strain, relaxed(nonlocal_field + h_nonlocal, n.kappa, s1), false),
-                                   strain);
-        const double minus = source(p, n,
-                                    material::update(p, options, n, strain, relaxed(nonlocal_field - h_nonlocal, n.kappa, s2), false),
-                                    strain);
-        r.dsource_dnonlocal = (plus - minus) / (2.0 * h_nonlocal);
-      }
-    } else {
-      const Tensor2 driving = material::damage_driving_strain(options, n, strain);
-      r.dsource_dstrain = material::to_mandel(material::equivalent_strain_gradient(p, driving));
-    }
+    // ε_eq of this iterate (of εᵖ_n+1 for the plastic driver: fully implicit, docs/model.md §5).
+    const material::DrivingStrain eq = material::equivalent_strain_after_update(p, options, n, r.update);
+    r.source = eq.value;
+    r.dsource_dstrain = eq.dstrain;
+    r.dsource_dnonlocal = slope * eq.dnonlocal;
     return r;
   }
 

@@ -17,17 +17,6 @@ State initial_state(const Parameters& p, double confining, double pc0) {
   return s;
 }
 
-Tensor2 damage_driving_strain(const ModelOptions& o, const State& state_n, const Tensor2& strain_new) {
-  if (o.driver == DamageDriver::plastic) return state_n.plastic_strain;
-  if (o.strain_reference == StrainReference::stress_free) return strain_new + state_n.initial_elastic_strain;
-  return strain_new;
-}
-
-double local_equivalent_strain(const Parameters& p, const ModelOptions& o, const State& state_n,
-                               const Tensor2& strain_new) {
-  return equivalent_strain(p, damage_driving_strain(o, state_n, strain_new));
-}
-
 Update update(const Parameters& p, const ModelOptions& o, const State& n, const Tensor2& strain_new,
               double nonlocal_equivalent_strain, bool with_tangent) {
   Update out;

@@ -40,7 +40,6 @@ std::string describe(const Update& u) {
 Update plane_strain_step(const scene::PointCase& c, const State& s, double eps_yy, double guess, long step) {
   const auto& p = c.model.parameters;
   const auto& o = c.model.options;
-  const bool eq_follows_strain = o.damage && o.driver != material::DamageDriver::plastic;
   Update u;
   auto residual = [&](double eps_xx) {
     Tensor2 e = Tensor2::Zero();
@@ -48,11 +47,8 @@ Update plane_strain_step(const scene::PointCase& c, const State& s, double eps_y
     e(1, 1) = eps_yy;
     u = local_update(c, s, e, true);
     if (u.status != material::UpdateStatus::ok) return std::pair{std::nan(""), 0.0};
-    double slope = u.tangent(0, 0);
-    if (eq_follows_strain)
-      slope += u.dstress_dnonlocal(0) *
-               material::equivalent_strain_gradient(p, material::damage_driving_strain(o, s, e))(0, 0);
-    return std::pair{u.state.stress(0, 0) - c.path.confining, slope};
+    const double eq_slope = o.damage ? material::equivalent_strain_before_update(p, o, s, e).dstrain(0) : 0.0;
+    return std::pair{u.state.stress(0, 0) - c.path.confining, u.tangent(0, 0) + u.dstress_dnonlocal(0) * eq_slope};
   };
   const double tolerance = 1e-9 * std::abs(p.pc0);
   const auto root = material::find_root(residual, guess, -INFINITY, INFINITY, tolerance, 100);

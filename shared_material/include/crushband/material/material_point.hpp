@@ -27,11 +27,6 @@ inline State initial_state(const Parameters& p, double confining) {
   return initial_state(p, confining, p.pc0);
 }
 
-// The strain tensor that feeds ε_eq under damage.driver and strain_reference (docs/model.md §1).
-Tensor2 damage_driving_strain(const ModelOptions& o, const State& state_n, const Tensor2& strain_new);
-// The local ε_eq a solver averages into ε̄_eq for this step.
-double local_equivalent_strain(const Parameters& p, const ModelOptions& o, const State& state_n,
-                               const Tensor2& strain_new);
 
 // invalid_input: a non-finite strain or ε̄ (an unstable solver upstream); nothing is computed.
 enum class UpdateStatus { ok, return_mapping_failed, invalid_input };
@@ -48,5 +43,28 @@ struct Update {
 // The tangents are filled only when with_tangent is set (implicit solvers, bifurcation).
 Update update(const Parameters& p, const ModelOptions& o, const State& state_n,
               const Tensor2& strain_new, double nonlocal_equivalent_strain, bool with_tangent);
+
+// The damage driver (docs/model.md §1), the one rule every solver calls: which strain feeds ε_eq
+// (Eq. 2), and ε_eq with its derivatives, ∂/∂ε_n+1 at fixed ε̄ and ∂/∂ε̄ at fixed ε_n+1.
+struct DrivingStrain {
+  double value = 0.0;                // ε_eq
+  Mandel dstrain = Mandel::Zero();   // ∂ε_eq/∂ε_n+1
+  double dnonlocal = 0.0;            // ∂ε_eq/∂ε̄_eq,n+1
+};
+
+// The strain tensor that feeds ε_eq before this step's update: εᵖ_n for `plastic` (lagged by one
+// step), ε_n+1 from the chosen reference (ε or ε + εᵉ0) otherwise.
+Tensor2 damage_driving_strain(const ModelOptions& o, const State& state_n, const Tensor2& strain_new);
+// The local ε_eq an explicit solver averages into ε̄_eq for this step.
+double local_equivalent_strain(const Parameters& p, const ModelOptions& o, const State& state_n,
+                               const Tensor2& strain_new);
+// The same with its derivatives (∂/∂ε̄ is zero: the driver's strain is known before the update).
+DrivingStrain equivalent_strain_before_update(const Parameters& p, const ModelOptions& o, const State& state_n,
+                                              const Tensor2& strain_new);
+// After the update u (computed with tangents): `plastic` reads εᵖ_n+1 of u (fully implicit, as an
+// implicit solver needs: docs/model.md §5), differentiated analytically through u's consistent
+// tangents; the other drivers as before the update.
+DrivingStrain equivalent_strain_after_update(const Parameters& p, const ModelOptions& o, const State& state_n,
+                                             const Update& u);
 
 }  // namespace crushband::material
