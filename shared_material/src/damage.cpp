@@ -57,7 +57,9 @@ double degradation_slope(const Parameters& p, Degradation form, double d) {
 }
 
 double stiffness_factor(const Parameters& p, Degradation form, double d) {  // Eq. 12
-  return 1.0 - p.theta * (1.0 - degradation(p, form, d));
+  // 1 − θ(1 − g) written as (1 − θ) + θg: with θ = 1 it is g itself, not 1 − (1 − g), which
+  // rounds to 0 once g < 1e-16 while d is still below 1.
+  return (1.0 - p.theta) + p.theta * degradation(p, form, d);
 }
 
 double stiffness_factor_slope(const Parameters& p, Degradation form, double d) {
