@@ -7,7 +7,8 @@ add_library(verification
   src/stability.cpp
   src/studies.cpp
   src/suites.cpp
-  src/study_suites.cpp)
+  src/study_suites.cpp
+  src/paper.cpp)
 add_library(crushband::verification ALIAS verification)
 crushband_package_library(verification)
 target_link_libraries(verification PUBLIC sph fem_reference scene io shared_material PRIVATE Boost::headers)

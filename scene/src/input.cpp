@@ -104,6 +104,38 @@ std::string TableReader::string(std::string_view key) {
   return n->as_string()->get();
 }
 
+namespace {
+// The array at the key, non-empty, each element checked by `element` (which throws on a bad one).
+template <class T, class Element>
+std::vector<T> array_of(TableReader& r, const toml::node* n, std::string_view key, const std::string& allowed,
+                        const Element& element) {
+  if (!n) throw InputError(r.file().string() + ": missing key '" + r.dotted(key) + "' (" + allowed + ")");
+  const toml::array* a = n->as_array();
+  if (!a || a->empty()) r.fail(key, describe(*n), "must be " + allowed);
+  std::vector<T> out;
+  for (std::size_t i = 0; i < a->size(); ++i) out.push_back(element((*a)[i], std::string(key) + "[" + std::to_string(i) + "]"));
+  return out;
+}
+}  // namespace
+
+std::vector<double> TableReader::numbers(std::string_view key, const Range& range) {
+  const std::string allowed = "a non-empty array of numbers in " + range.str();
+  return array_of<double>(*this, get(key), key, allowed, [&](const toml::node& e, const std::string& at) {
+    if (!e.is_number()) fail(at, describe(e), "must be a number in " + range.str());
+    const double x = e.is_integer() ? double(e.as_integer()->get()) : e.as_floating_point()->get();
+    if (!range.contains(x)) fail(at, format_number(x), "must be in " + range.str());
+    return x;
+  });
+}
+
+std::vector<std::string> TableReader::strings(std::string_view key) {
+  return array_of<std::string>(*this, get(key), key, "a non-empty array of strings",
+                               [&](const toml::node& e, const std::string& at) {
+                                 if (!e.is_string()) fail(at, describe(e), "must be a string");
+                                 return std::string(e.as_string()->get());
+                               });
+}
+
 std::string TableReader::choice(std::string_view key, std::initializer_list<std::string_view> allowed) {
   return choice_of(key, std::span<const std::string_view>(allowed.begin(), allowed.size()));
 }

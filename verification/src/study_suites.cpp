@@ -1,6 +1,6 @@
 // The studies that run the solvers: SPH against FEM, the paper's resolution and length-scale
 // studies of Bentheim, the open readings of the model, and the speed–accuracy trade-off. The
-// paper's figures are those of docs/model.md §8 (by group name), quoted where used.
+// paper's figures come from cases/paper.toml (load_paper), by group name.
 #include <cmath>
 #include <map>
 
@@ -8,6 +8,7 @@
 #include "crushband/io/gnuplot.hpp"
 #include "crushband/scene/scene.hpp"
 #include "crushband/verification/compare.hpp"
+#include "crushband/verification/paper.hpp"
 #include "crushband/verification/studies.hpp"
 #include "crushband/verification/suite_text.hpp"
 #include "crushband/verification/suites.hpp"
@@ -27,6 +28,14 @@ std::string travel_note(const SuiteOptions& o) {
   if (o.speed_scale) note += (note.empty() ? "" : "; ") + std::string("SPH speed scale ") + number(*o.speed_scale, 4);
   for (const auto& s : o.overrides) note += (note.empty() ? "" : "; ") + s;
   return note.empty() ? "as the scenes give them" : note;
+}
+
+// The paper's band width of the shipped Bentheim scene (Δ = 0.5 mm in its resolution study).
+double neck_band_width_mm(const PaperFigures& paper) {
+  const auto& r = paper.bentheim_resolution;
+  for (std::size_t k = 0; k < r.delta_mm.size(); ++k)
+    if (r.delta_mm[k] == 0.5) return r.band_width_mm[k];
+  throw scene::InputError("paper.toml: [bentheim.resolution] has no delta_mm = 0.5, the shipped scene's spacing");
 }
 
 std::string widths_text(const CaseResult& r) {
@@ -71,7 +80,7 @@ SuiteReport compare_suite(const SuiteOptions& o) {
                     " %; RMS distance over " + number(100.0 * c.common_from, 3) + "-" + number(100.0 * c.common_to, 3) +
                     " %: " + number(c.rms_distance * 1e-6, 3) + " MPa");
   r.lines.push_back("band FWHM at x = -6/0/+6 mm: SPH " + widths_text(sph) + " mm, FEM " + widths_text(fem) +
-                    " mm (paper 0.60 mm)");
+                    " mm (paper " + number(neck_band_width_mm(load_paper(o.cases / "paper.toml")), 3) + " mm)");
   r.files = {dir / "compare.csv"};
   if (o.figures) {
     plot_curves(dir / "compare.png", sph.dir / "curve.csv", "SPH", fem.dir / "curve.csv", "FEM");
@@ -129,28 +138,28 @@ SuiteReport bentheim_study(const SuiteOptions& o, const std::string& name, const
 }  // namespace
 
 SuiteReport resolution_suite(const SuiteOptions& o) {
-  // paper_results.toml [bentheim.resolution_study]: h = 0.75 mm fixed, integral damage.
-  const std::vector<double> delta = {0.55, 0.5, 0.4, 0.3}, kh = {1.3636, 1.5, 1.875, 2.5}, width = {0.57, 0.60, 0.61, 0.65};
-  const std::vector<long> particles = {2855, 3536, 5496, 9712};
+  const auto paper = load_paper(o.cases / "paper.toml").bentheim_resolution;  // h = 0.75 mm fixed, integral damage
   std::vector<StudyRow> rows;
-  for (std::size_t k = 0; k < delta.size(); ++k) {
-    StudyCase c = delta[k] == 0.5 ? bentheim_sph
-                                  : StudyCase{"resolution_delta" + number(delta[k], 3), "bentheim_notched.toml",
-                                              {"sph.delta=" + number(delta[k] * 1e-3, 6), "sph.kh=" + number(kh[k], 6)}};
-    rows.push_back({delta[k], c, width[k], particles[k]});
+  for (std::size_t k = 0; k < paper.delta_mm.size(); ++k) {
+    const double delta = paper.delta_mm[k], kh = paper.k_h[k];
+    StudyCase c = delta == 0.5 ? bentheim_sph
+                               : StudyCase{"resolution_delta" + number(delta, 3), "bentheim_notched.toml",
+                                           {"sph.delta=" + number(delta * 1e-3, 6), "sph.kh=" + number(kh, 6)}};
+    rows.push_back({delta, c, paper.band_width_mm[k], long(paper.particles[k])});
   }
   return bentheim_study(o, "resolution", "delta [mm]", "delta_mm", rows);
 }
 
 SuiteReport length_scale_suite(const SuiteOptions& o) {
-  // paper_results.toml [bentheim.length_scale_study]: gradient damage, h = 0.75 mm, Δ = 0.5 mm.
-  const std::vector<double> ratio = {0.5, 1.0, 1.5, 2.0, 3.0}, width = {1.25, 1.24, 1.59, 2.49, 10.53};
+  const auto paper = load_paper(o.cases / "paper.toml").bentheim_length_scale;  // gradient damage, h = 0.75 mm, Δ = 0.5 mm
   std::vector<StudyRow> rows;
-  for (std::size_t k = 0; k < ratio.size(); ++k)
-    rows.push_back({ratio[k],
-                    {"length_l" + number(ratio[k], 3), "bentheim_notched.toml",
-                     {"damage.model=\"gradient\"", "damage.l_over_delta=" + number(ratio[k], 4)}},
-                    width[k]});
+  for (std::size_t k = 0; k < paper.l_over_delta.size(); ++k) {
+    const double ratio = paper.l_over_delta[k];
+    rows.push_back({ratio,
+                    {"length_l" + number(ratio, 3), "bentheim_notched.toml",
+                     {"damage.model=\"gradient\"", "damage.l_over_delta=" + number(ratio, 4)}},
+                    paper.band_width_mm[k]});
+  }
   return bentheim_study(o, "length_scale", "l/delta", "l_over_delta", rows);
 }
 
@@ -179,14 +188,16 @@ SuiteReport readings_suite(const SuiteOptions& o) {
     if (m.driver == shipped.driver && m.strain_reference == shipped.strain_reference && m.stress_form == shipped.stress_form)
       shipped_reading = candidate.name;
   }
-  // paper_results.toml [tuffeau.modes] and the first-band strains quoted there.
-  const std::vector<std::string> scenes = {"1p0", "1p5", "2p5", "3p25", "4p0", "5p0", "6p0"};
-  const std::vector<double> confining = {-1.0, -1.5, -2.5, -3.25, -4.0, -5.0, -6.0};
-  const std::vector<std::string> paper_mode = {"steep shear band", "steep shear band", "shear-enhanced compaction band",
-                                               "horizontal compaction bands", "horizontal compaction bands",
-                                               "horizontal compaction bands", "horizontal compaction bands"};
-  const std::map<std::string, double> paper_first_band = {{"2p5", 1.09e-2}, {"4p0", 0.95e-2}};
-  const double paper_angle_2p5 = 35.0, paper_neck_width_mm = 0.60;
+  const PaperFigures figures = load_paper(o.cases / "paper.toml");
+  const auto& paper_mode = figures.tuffeau_modes.mode;
+  const auto& confining = figures.tuffeau_modes.confining_MPa;
+  const std::vector<std::string> scenes = {"1p0", "1p5", "2p5", "3p25", "4p0", "5p0", "6p0"};  // as confining
+  if (confining.size() != scenes.size())
+    throw scene::InputError((o.cases / "paper.toml").string() + ": [tuffeau.modes] must list the " +
+                            std::to_string(scenes.size()) + " shipped Tuffeau confinements");
+  const std::map<std::string, double> paper_first_band = {{"2p5", 1e-2 * figures.tuffeau_bands_2p5.first_band_pct},
+                                                          {"4p0", 1e-2 * figures.tuffeau_bands_4p0.first_band_pct}};
+  const double paper_angle_2p5 = figures.tuffeau_bands_2p5.band_angle_deg, paper_neck_width_mm = neck_band_width_mm(figures);
 
   io::CsvWriter runs(dir / "readings_runs.csv",
                         {"reading", "scene", "confining_MPa", "first_band_strain_pct", "paper_first_band_pct", "mode",
@@ -239,9 +250,9 @@ SuiteReport readings_suite(const SuiteOptions& o) {
                number(c.peak * 1e-6, 4), number(points, 2)});
     r.lines.push_back(reading.name + ": Tuffeau modes matched " + std::to_string(matched) + "/7, first band at -2.5/-4 MPa " +
                       number(100.0 * onset["2p5"], 3) + "/" + number(100.0 * onset["4p0"], 3) +
-                      " % from the paper's, band angle at -2.5 MPa " + number(angle_2p5, 3) + " deg (paper 35); Bentheim " +
+                      " % from the paper's, band angle at -2.5 MPa " + number(angle_2p5, 3) + " deg (paper " + number(paper_angle_2p5, 3) + "); Bentheim " +
                       b.mode + (neck ? " through the neck" : "") + ", FWHM " + mean_width_cell(c) +
-                      " mm (paper 0.60), peak " + number(c.peak * 1e-6, 4) + " MPa");
+                      " mm (paper " + number(paper_neck_width_mm, 3) + "), peak " + number(c.peak * 1e-6, 4) + " MPa");
     if (points > best || (points == best && onset_error < best_onset)) best = points, best_onset = onset_error, winner = reading.name;
   }
   r.lines.push_back("measured winner: " + winner + " (score " + number(best, 2) + " of 8); the shipped scenes' reading is " +

@@ -52,6 +52,9 @@ class TableReader {
   long integer(std::string_view key, long lo, long hi, long fallback);
   bool boolean(std::string_view key, bool fallback);
   std::string string(std::string_view key);
+  // A non-empty array of numbers, each in the range, or of strings.
+  std::vector<double> numbers(std::string_view key, const Range& range);
+  std::vector<std::string> strings(std::string_view key);
   std::string choice(std::string_view key, std::initializer_list<std::string_view> allowed);
   std::string choice(std::string_view key, std::initializer_list<std::string_view> allowed,
                      std::string_view fallback);
