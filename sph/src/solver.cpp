@@ -6,6 +6,7 @@
 
 #include "crushband/io/errors.hpp"
 #include "crushband/io/hdf5.hpp"
+#include "crushband/material/damage.hpp"
 #include "crushband/scene/input.hpp"
 #include "crushband/sph/nonlocal.hpp"
 
@@ -35,6 +36,31 @@ std::string where(long step, int i, const Eigen::Vector2d& x) {
   std::ostringstream s;
   s << "step " << step << ", particle " << i << " at (" << x.x() << ", " << x.y() << ") m: ";
   return s.str();
+}
+
+// εᵉ:Cᵉ:εᵉ with the intact moduli: K0 (tr εᵉ)² + 2μ0 ‖dev εᵉ‖²; Ψ = ½ f(d) times this.
+double elastic_norm(const material::Parameters& p, const Tensor2& e) {
+  const double trace = e.trace();
+  return material::bulk_modulus(p) * trace * trace +
+         2.0 * material::shear_modulus(p) * (e - trace / 3.0 * Tensor2::Identity()).squaredNorm();
+}
+
+// The energy bookkeeping of one material update, per unit volume (docs/model.md §3 "Energy").
+// With σ = f(d)Cᵉ:εᵉ = ∂Ψ/∂εᵉ, Ψ = ½f Q, Q = εᵉ:Cᵉ:εᵉ: ΔΨ = ½(f_n+1 − f_n)·½(Q_n + Q_n+1)
+// + ½(σ_n + σ_n+1):Δεᵉ + ¼(f_n − f_n+1)Cᵉ:Δεᵉ:Δεᵉ exactly. So the trapezoidal stress power
+// ½(σ_n + σ_n+1):Δε of the solver splits into ΔΨ, the damage dissipation ¼(f_n − f_n+1)(Q_n + Q_n+1)
+// (≥ 0: f never rises) and the plastic one, taken as σ_n+1:Δεᵖ = Δφ(p p_c + 2F) = Δφ p p_c ≥ 0 on
+// the yield surface; what is left is of second order in the step. With the shift, (σ − σ_c1):Δε
+// = Δ[Ψ − σ_c tr εᵉ] + D_d + D_p − σ_c tr Δεᵖ.
+struct StepEnergy {
+  double plastic = 0.0, damage = 0.0, confinement = 0.0;
+};
+StepEnergy step_energy(const material::Parameters& p, material::Degradation form, const material::State& n,
+                       const material::State& next, double sigma_c) {
+  const Tensor2 dplastic = next.plastic_strain - n.plastic_strain;
+  const double df = material::stiffness_factor(p, form, n.damage) - material::stiffness_factor(p, form, next.damage);
+  const double q = elastic_norm(p, n.elastic_strain) + elastic_norm(p, next.elastic_strain);
+  return {next.stress.cwiseProduct(dplastic).sum(), 0.25 * df * q, sigma_c * dplastic.trace()};
 }
 
 constexpr int state_size = 5 * 9 + 7;
@@ -103,7 +129,9 @@ Solver::Solver(const scene::Scene& s, Specimen specimen)
   strain_new_.assign(std::size_t(domain), Tensor2::Zero());
   volume_.assign(std::size_t(n), 0.0);
   excess_.assign(std::size_t(n), Eigen::Matrix2d::Zero());
-  for (auto* v : {&top_force_, &bottom_force_, &internal_power_, &viscous_power_}) v->assign(std::size_t(domain), 0.0);
+  for (auto* v : {&top_force_, &bottom_force_, &internal_power_, &viscous_power_, &plastic_dissipated_,
+                  &damage_dissipated_, &confinement_plastic_})
+    v->assign(std::size_t(domain), 0.0);
   update_neighbours();
 }
 
@@ -173,7 +201,8 @@ void Solver::velocity_gradient_and_continuity() {
 
 void Solver::update_material() {
   const int domain = int(p_.domain);
-  const Tensor2 confinement = scene_.loading.confining * Tensor2::Identity();
+  const double sigma_c = scene_.loading.confining;
+  const Tensor2 confinement = sigma_c * Tensor2::Identity();
 #pragma omp parallel for schedule(static)
   for (int i = 0; i < domain; ++i) {
     const Eigen::Matrix2d& L = p_.velocity_gradient[i];
@@ -191,7 +220,6 @@ void Solver::update_material() {
   for (int i = 0; i < domain; ++i) {
     material::State& s = p_.state[i];
     const Tensor2 dstrain = strain_new_[i] - s.strain;
-    const Tensor2 stress_n = s.stress;
     const material::Update u =
         material::update(parameters_, options_, s, strain_new_[i], p_.nonlocal_strain[i], false);
     if (u.status != material::UpdateStatus::ok) {
@@ -202,9 +230,13 @@ void Solver::update_material() {
       }
       continue;
     }
+    internal_power_[i] = volume_[i] * (0.5 * (s.stress + u.state.stress) - confinement).cwiseProduct(dstrain).sum();
+    const StepEnergy e = step_energy(parameters_, options_.degradation, s, u.state, sigma_c);
+    plastic_dissipated_[i] = volume_[i] * e.plastic;
+    damage_dissipated_[i] = volume_[i] * e.damage;
+    confinement_plastic_[i] = volume_[i] * e.confinement;
     s = u.state;
     p_.stress[i] = s.stress;
-    internal_power_[i] = volume_[i] * (0.5 * (stress_n + s.stress) - confinement).cwiseProduct(dstrain).sum();
   }
   if (failed < domain)
     throw Instability(where(step_, failed, p_.x.col(failed)) +
@@ -282,12 +314,15 @@ void Solver::integrate() {
     p_.rho[i] += dt_ * p_.drho[i];
   }
   for (int i = domain; i < n; ++i) p_.x.col(i) += dt_ * p_.v.col(i);
-  double top = 0.0, internal = 0.0, viscous = 0.0;
+  double top = 0.0, internal = 0.0, viscous = 0.0, plastic = 0.0, damage = 0.0, confinement = 0.0;
   const double height = specimen_.height;
   for (int i = 0; i < domain; ++i) {
     top += top_force_[i];
     internal += internal_power_[i];
     viscous += viscous_power_[i];
+    plastic += plastic_dissipated_[i];
+    damage += damage_dissipated_[i];
+    confinement += confinement_plastic_[i];
     const Eigen::Vector2d x = p_.x.col(i);
     if (!p_.v.col(i).allFinite() || !x.allFinite() || !std::isfinite(p_.rho[i]))
       throw Instability(where(step_, i, x) + "non-finite velocity, position or density");
@@ -298,6 +333,9 @@ void Solver::integrate() {
   external_work_ += top * platen_velocity_ * dt_;
   internal_work_ += internal;
   viscous_work_ -= viscous * dt_;
+  plastic_dissipation_ += plastic;
+  damage_dissipation_ += damage;
+  confinement_plastic_work_ += confinement;
   axial_strain_ -= platen_velocity_ * dt_ / height;
   time_ += dt_;
   ++step_;
@@ -307,12 +345,13 @@ Measures Solver::measures() const {
   Measures m;
   const int domain = int(p_.domain);
   const double width = specimen_.width, sigma_c = scene_.loading.confining;
-  double top = 0.0, bottom = 0.0, kinetic = 0.0, q = 0.0;
+  double top = 0.0, bottom = 0.0, kinetic = 0.0, q = 0.0, elastic = 0.0;
   long crushed = 0;
   for (int i = 0; i < domain; ++i) {
     top += top_force_[i];
     bottom += bottom_force_[i];
     kinetic += 0.5 * p_.mass[i] * p_.v.col(i).squaredNorm();
+    elastic += p_.mass[i] / p_.rho[i] * stored_energy(p_.state[i]);
     q += material::von_mises(p_.stress[i]);
     m.max_damage = std::max(m.max_damage, p_.state[i].damage);
     crushed += p_.state[i].damage >= 0.5;
@@ -328,8 +367,19 @@ Measures Solver::measures() const {
   m.external_work = external_work_;
   m.internal_work = internal_work_;
   m.viscous_work = viscous_work_;
+  m.elastic_energy = elastic;
+  m.plastic_dissipation = plastic_dissipation_;
+  m.damage_dissipation = damage_dissipation_;
+  m.confinement_plastic_work = confinement_plastic_work_;
   m.quasi_static = external_work_ > 0.0 ? kinetic / external_work_ : 0.0;
   return m;
+}
+
+// Ψ(εᵉ, d) − Ψ(εᵉ0, 0) − σ_c tr(εᵉ − εᵉ0): the elastic energy beyond the confinement.
+double Solver::stored_energy(const material::State& s) const {
+  const double f = material::stiffness_factor(parameters_, options_.degradation, s.damage);
+  return 0.5 * (f * elastic_norm(parameters_, s.elastic_strain) - elastic_norm(parameters_, s.initial_elastic_strain)) -
+         scene_.loading.confining * (s.elastic_strain - s.initial_elastic_strain).trace();
 }
 
 double Solver::gradient_checkerboard_factor() const {
@@ -364,8 +414,9 @@ void Solver::write_checkpoint(const std::filesystem::path& file) const {
     h5.write("/material_state", states, {domain, std::size_t(state_size)});
     h5.write("/top_force", top_force_, {domain});
     h5.write("/bottom_force", bottom_force_, {domain});
-    const double scalars[] = {double(step_), time_, axial_strain_, platen_velocity_, external_work_, internal_work_,
-                              viscous_work_};
+    const double scalars[] = {double(step_),        time_,          axial_strain_,        platen_velocity_,
+                              external_work_,       internal_work_, viscous_work_,        plastic_dissipation_,
+                              damage_dissipation_, confinement_plastic_work_};
     h5.write("/scalars", scalars, {std::size(scalars)});
     h5.close();  // a write refused here must not become the checkpoint
   }
@@ -395,7 +446,7 @@ void Solver::restore_checkpoint(const std::filesystem::path& file) {
   const auto x = read("/position", 2 * n), v = read("/velocity", 2 * n), built = read("/neighbours_built_at", 2 * n);
   const auto states = read("/material_state", domain * state_size);
   const auto top = read("/top_force", domain), bottom = read("/bottom_force", domain);
-  const auto density = read("/density", n), s = read("/scalars", 7);
+  const auto density = read("/density", n), s = read("/scalars", 10);
   // Everything is read and checked before the solver changes, so a bad file leaves it as it was.
   std::copy(x.begin(), x.end(), p_.x.data());
   std::copy(v.begin(), v.end(), p_.v.data());
@@ -417,6 +468,9 @@ void Solver::restore_checkpoint(const std::filesystem::path& file) {
   external_work_ = s[4];
   internal_work_ = s[5];
   viscous_work_ = s[6];
+  plastic_dissipation_ = s[7];
+  damage_dissipation_ = s[8];
+  confinement_plastic_work_ = s[9];
 }
 
 }  // namespace crushband::sph

@@ -45,6 +45,14 @@ struct Measures {
   double external_work = 0.0;        // work of the platen load beyond the confinement
   double internal_work = 0.0;        // ∫(σ − σ_c·1):ε̇ dV
   double viscous_work = 0.0;         // kinetic energy removed by the artificial viscosity (≥ 0)
+  // The energy of the material (secant stress form, docs/model.md §3 "Energy"): with
+  // Ψ = ½f(d)εᵉ:Cᵉ:εᵉ, W_el = ∫[Ψ − Ψ0 − σ_c tr(εᵉ − εᵉ0)] dV from the current state, and per-step
+  // sums of D_p = ∫σ:Δεᵖ dV, D_d = ∫−∂Ψ/∂d·Δd dV (trapezoidal) and W_cp = ∫σ_c tr Δεᵖ dV (the
+  // confinement's work on the plastic volume change): W_ext + W_cp ≈ ΔE_kin + W_visc + W_el + D_p + D_d.
+  double elastic_energy = 0.0;
+  double plastic_dissipation = 0.0;   // ≥ 0, nondecreasing
+  double damage_dissipation = 0.0;    // ≥ 0, nondecreasing
+  double confinement_plastic_work = 0.0;
   double quasi_static = 0.0;         // E_kin / W_ext (0 before any work)
   double max_damage = 0.0;
   double crushed_fraction = 0.0;     // of the specimen's particles, with d ≥ 0.5
@@ -92,6 +100,7 @@ class Solver {
   void nonlocal_equivalent_strain();
   void momentum();
   void integrate();
+  double stored_energy(const material::State& s) const;  // per unit volume
 
   scene::Scene scene_;
   material::Parameters parameters_;
@@ -105,11 +114,13 @@ class Solver {
   long step_ = 0;
   double time_ = 0.0, axial_strain_ = 0.0;
   double external_work_ = 0.0, internal_work_ = 0.0, viscous_work_ = 0.0;
+  double plastic_dissipation_ = 0.0, damage_dissipation_ = 0.0, confinement_plastic_work_ = 0.0;
   // Per-particle scratch of one step, summed in a fixed order (deterministic with threads).
   std::vector<material::Tensor2> strain_new_;
   std::vector<double> volume_;
   std::vector<Eigen::Matrix2d> excess_;  // (σ − σ_c·1)/ρ², in-plane, every particle
   std::vector<double> top_force_, bottom_force_, internal_power_, viscous_power_;
+  std::vector<double> plastic_dissipated_, damage_dissipated_, confinement_plastic_;  // of this step
 };
 
 }  // namespace crushband::sph
