@@ -51,6 +51,33 @@ std::vector<int> mirror_partners(const sph::Particles& p, double delta) {
   return partner;
 }
 
+// The free-free axial mode of a free body, v_y = v0 cos(π y/H), over 10 periods: the worst drift of
+// E_kin + W_int + W_visc from its start, whether the viscous work only grew, and its final value.
+struct Drift {
+  double worst = 0.0, viscous_work = 0.0, initial = 0.0;
+  bool viscous_work_grows = true;
+};
+Drift oscillation_drift(bool viscous, double courant) {
+  scene::Scene sc = elastic_block(8, 24);
+  sc.sph->courant = courant;
+  if (!viscous) sc.sph->viscosity_alpha = sc.sph->viscosity_beta = 0.0;
+  Solver s(sc, sph::generate_specimen(sc.geometry, sc.sph->spacing, 0));
+  const double H = s.specimen().height;
+  for (int i = 0; i < int(s.particles().domain); ++i)
+    s.velocities()(1, i) = 0.05 * std::cos(std::numbers::pi * s.particles().x(1, i) / H);
+  Drift d;
+  d.initial = energy(s);
+  const long steps = long(10 * 2 * H / s.wave_speed() / s.time_step());
+  for (long k = 0; k < steps; ++k) {
+    s.step();
+    const sph::Measures m = s.measures();
+    d.worst = std::max(d.worst, std::abs(energy(s) + m.viscous_work - d.initial) / d.initial);
+    d.viscous_work_grows = d.viscous_work_grows && m.viscous_work >= d.viscous_work;
+    d.viscous_work = m.viscous_work;
+  }
+  return d;
+}
+
 }  // namespace
 
 TEST(Solver, TimeStepAndWaveSpeed) {
@@ -120,35 +147,26 @@ TEST(Solver, ElasticPlaneStrainStiffnessConvergesAndPlatenForcesBalance) {
   EXPECT_NEAR(2 * error[1] - error[0], 0.0, 0.02);
 }
 
-// The free-free axial mode of a free body, v_y = v0 cos(π y/H): without viscosity E_kin + W_int
-// stays within 1 % over 10 periods; with viscosity the viscous work only grows and
-// E_kin + W_int + W_visc stays within 1 %. (Between fixed platens the extrapolated dummy stress
-// does work of its own: measured in the note, not asserted.)
+// The free-free axial mode: without viscosity E_kin + W_int is conserved, with it the viscous work
+// only grows and E_kin + W_int + W_visc is conserved, up to the O(Δt) error of the symplectic Euler
+// step: the drift over 10 periods is first order (measured 9.5e-3, 4.7e-3, 2.4e-3 at C0 = 0.1,
+// 0.05, 0.025, inviscid). So the test halves C0: the drift must halve (ratio 2 ± 0.2) and its
+// extrapolation to Δt → 0 stay below 1e-3 (measured 3e-5): a term missing from the account would
+// not vanish with Δt. (Between fixed platens the extrapolated dummy stress does work of its own:
+// measured in the note and in patch_test.cpp, not asserted here.)
 TEST(Solver, ElasticOscillationEnergy) {
   for (bool viscous : {false, true}) {
-    scene::Scene sc = elastic_block(8, 24);
-    if (!viscous) sc.sph->viscosity_alpha = sc.sph->viscosity_beta = 0.0;
-    Solver s(sc, sph::generate_specimen(sc.geometry, sc.sph->spacing, 0));
-    const double H = s.specimen().height;
-    for (int i = 0; i < int(s.particles().domain); ++i)
-      s.velocities()(1, i) = 0.05 * std::cos(std::numbers::pi * s.particles().x(1, i) / H);
-    const double e0 = energy(s);
-    const long steps = long(10 * 2 * H / s.wave_speed() / s.time_step());
-    double worst = 0.0, previous_viscous = 0.0;
-    for (long k = 0; k < steps; ++k) {
-      s.step();
-      const sph::Measures m = s.measures();
-      worst = std::max(worst, std::abs(energy(s) + m.viscous_work - e0) / e0);
-      ASSERT_GE(m.viscous_work, previous_viscous) << "step " << k;
-      previous_viscous = m.viscous_work;
-    }
-    std::printf("%s: worst energy drift %.3e over %ld steps, viscous work %.3e of %.3e J/m\n",
-                viscous ? "viscous" : "inviscid", worst, steps, previous_viscous, e0);
-    EXPECT_LT(worst, 0.01);
+    const Drift coarse = oscillation_drift(viscous, 0.1), fine = oscillation_drift(viscous, 0.05);
+    std::printf("%s: worst energy drift %.3e at C0 = 0.1, %.3e at 0.05 (extrapolated %.1e); viscous work %.3e of %.3e J/m\n",
+                viscous ? "viscous" : "inviscid", coarse.worst, fine.worst, 2 * fine.worst - coarse.worst,
+                coarse.viscous_work, coarse.initial);
+    EXPECT_NEAR(coarse.worst / fine.worst, 2.0, 0.2);
+    EXPECT_LT(std::abs(2 * fine.worst - coarse.worst), 1e-3);
+    EXPECT_TRUE(coarse.viscous_work_grows && fine.viscous_work_grows);
     if (viscous) {
-      EXPECT_GT(previous_viscous, 1e-4 * e0);
+      EXPECT_GT(coarse.viscous_work, 1e-4 * coarse.initial);
     } else {
-      EXPECT_EQ(previous_viscous, 0.0);
+      EXPECT_EQ(coarse.viscous_work, 0.0);
     }
   }
 }
@@ -196,6 +214,7 @@ TEST(Solver, SymmetricSceneStaysSymmetric) {
   std::printf("mirror mismatch: position %.2e m, eps_acc^p %.2e of max %.3e, max d %.3e\n", position, plastic, largest,
               damage);
   EXPECT_GT(largest, 0.0);  // it did yield
+  EXPECT_EQ(damage, 0.0);   // and damage has not started (measured: max d = 0)
   EXPECT_LT(position, 1e-8 * sc.geometry.width);
   EXPECT_LT(plastic, 1e-8 * largest);
 }
