@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 
 #include "crushband/material/damage.hpp"
 #include "crushband/sph/solver.hpp"
@@ -155,7 +156,8 @@ TEST(SolverPatch, ContinuityIsTheTraceOfTheVelocityGradient) {
 // faces: only the confinement acts there, so the σ_c shift must leave them at rest as well
 // (without it, a_x ≈ σ_c/(ρh) at the lateral faces).
 TEST(SolverPatch, UniformStressGivesNoAccelerationAwayFromLoadedFaces) {
-  const double nu = elastic_block(1, 1).model.parameters.nu, strain = 1e-3;  // the step's strain: S ≈ 1 MPa beside σ_c = −10 MPa
+  // The step's strain 1e-3 makes S ≈ 1 MPa beside σ_c = −10 MPa.
+  const double nu = elastic_block(1, 1).model.parameters.nu, strain = 1e-3;
   const Eigen::Matrix2d uniaxial = Eigen::Vector2d(nu / (1.0 - nu), -1.0).asDiagonal();  // σ_xx = σ_c
   for (const Eigen::Matrix2d& shape : {general_gradient(1.0), uniaxial}) {
     scene::Scene sc = elastic_block(12, 12);
@@ -233,11 +235,33 @@ TEST(SolverPatch, EnergyBalanceThroughYieldAndCrushing) {
     ASSERT_GE(m.damage_dissipation, last.damage_dissipation) << "step " << s.step_count();
     last = m;
   }
-  std::printf("W_ext %.2f J/m, W_cp %.2f, W_el %.2f, D_p %.2f, D_d %.2f, E_kin %.2f, pairs %.2f, volume %.2f, max d %.3f\n"
+  std::printf("W_ext %.2f J/m, W_cp %.2f, W_el %.2f, D_p %.2f, D_d %.2f, E_kin %.2f, pairs %.2f, volume %.2f, "
+              "max d %.3f\n"
               "balance within %.2e of W_ext with the pair and volume terms, %.2e without\n",
               last.external_work, last.confinement_plastic_work, last.elastic_energy, last.plastic_dissipation,
               last.damage_dissipation, last.kinetic_energy, pairs, volume, last.max_damage, worst, worst_as_issued);
   EXPECT_GT(last.plastic_dissipation, 0.1 * last.external_work);  // through yield
   EXPECT_GT(last.max_damage, 0.5);                                  // and crushing
   EXPECT_LT(worst, 0.01);
+}
+
+// The per-step energy sums are part of the continuation: a run resumed from a checkpoint after 300
+// steps carries them on to the bit of the uninterrupted run (same threads), through yield.
+TEST(SolverPatch, EnergySumsResumeFromACheckpoint) {
+  scene::Scene sc = block("bentheim", 1e-3, 10, 20, -250e6);
+  sc.loading.platen_speed = 20.0;  // yield within a few hundred steps
+  Solver straight(sc), first(sc), resumed(sc);
+  for (int k = 0; k < 500; ++k) straight.step();
+  for (int k = 0; k < 300; ++k) first.step();
+  const auto file = std::filesystem::temp_directory_path() / "crushband_patch_resume_test.h5";
+  first.write_checkpoint(file);
+  resumed.read_checkpoint(file);
+  std::filesystem::remove(file);
+  for (int k = 0; k < 200; ++k) resumed.step();
+  const sph::Measures a = resumed.measures(), b = straight.measures();
+  EXPECT_GT(b.plastic_dissipation, 0.0);
+  EXPECT_EQ(a.plastic_dissipation, b.plastic_dissipation);
+  EXPECT_EQ(a.damage_dissipation, b.damage_dissipation);
+  EXPECT_EQ(a.confinement_plastic_work, b.confinement_plastic_work);
+  EXPECT_EQ(a.elastic_energy, b.elastic_energy);
 }

@@ -157,7 +157,8 @@ TEST(Solver, ElasticPlaneStrainStiffnessConvergesAndPlatenForcesBalance) {
 TEST(Solver, ElasticOscillationEnergy) {
   for (bool viscous : {false, true}) {
     const Drift coarse = oscillation_drift(viscous, 0.1), fine = oscillation_drift(viscous, 0.05);
-    std::printf("%s: worst energy drift %.3e at C0 = 0.1, %.3e at 0.05 (extrapolated %.1e); viscous work %.3e of %.3e J/m\n",
+    std::printf("%s: worst energy drift %.3e at C0 = 0.1, %.3e at 0.05 (extrapolated %.1e); "
+                "viscous work %.3e of %.3e J/m\n",
                 viscous ? "viscous" : "inviscid", coarse.worst, fine.worst, 2 * fine.worst - coarse.worst,
                 coarse.viscous_work, coarse.initial);
     EXPECT_NEAR(coarse.worst / fine.worst, 2.0, 0.2);
