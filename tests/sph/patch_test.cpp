@@ -38,7 +38,7 @@ void step_linear_field(Solver& s, const Eigen::Matrix2d& A) {
   prescribe(s, 1, [&](const Eigen::Vector2d& r) { return Eigen::Vector2d(A * r); });
 }
 
-// A general velocity gradient (no symmetry, nonzero trace) of norm ≈ 1, times the rate.
+// A general velocity gradient (no symmetry, nonzero trace) of order one, times the rate.
 Eigen::Matrix2d general_gradient(double rate) { return rate * (Eigen::Matrix2d() << -0.6, -0.7, 1.1, -0.2).finished(); }
 
 // Ψ − Ψ0 − σ_c tr(εᵉ − εᵉ0) per unit volume, Ψ = ½f(d)εᵉ:Cᵉ:εᵉ: the density of Measures::elastic_energy,
