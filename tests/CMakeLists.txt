@@ -2,7 +2,8 @@ include(GoogleTest)
 function(crushband_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE GTest::gtest_main)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  # One thread per test: ctest runs two at once on two cores, and OpenMP oversubscribed spins.
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT OMP_NUM_THREADS=1)
 endfunction()
 
 # An end-to-end script run as `bash SCRIPT crushband cases/`, with its label and timeout in seconds
