@@ -29,8 +29,13 @@ Tensor2 embed(const Eigen::Matrix2d& m) {
   return t;
 }
 
-// Jaumann rotation over one step: T ← T + (W·T − T·W), W = skew(L)Δt (docs/model.md §3).
-void rotate(Tensor2& t, const Tensor2& spin) { t += spin * t - t * spin; }
+// The rotation of one step with the Jaumann spin W = skew(L)Δt, integrated by Hughes & Winget
+// (1980): Q = (1 − W/2)⁻¹(1 + W/2) is exactly orthogonal, so T ← Q·T·Qᵀ keeps T's invariants to
+// round-off (T + W·T − T·W grows ‖T‖ by O(|W|²) every step). docs/model.md §3.
+Tensor2 step_rotation(const Tensor2& spin) {
+  return (Tensor2::Identity() - 0.5 * spin).inverse() * (Tensor2::Identity() + 0.5 * spin);
+}
+void rotate(Tensor2& t, const Tensor2& rotation) { t = rotation * t * rotation.transpose(); }
 
 std::string where(long step, int i, const Eigen::Vector2d& x) {
   std::ostringstream s;
@@ -206,9 +211,9 @@ void Solver::update_material() {
 #pragma omp parallel for schedule(static)
   for (int i = 0; i < domain; ++i) {
     const Eigen::Matrix2d& L = p_.velocity_gradient[i];
-    const Tensor2 spin = embed(0.5 * (L - L.transpose()) * dt_);
+    const Tensor2 rotation = step_rotation(embed(0.5 * (L - L.transpose()) * dt_));
     material::State& s = p_.state[i];
-    for (Tensor2* t : {&s.strain, &s.elastic_strain, &s.plastic_strain, &s.stress}) rotate(*t, spin);
+    for (Tensor2* t : {&s.strain, &s.elastic_strain, &s.plastic_strain, &s.stress}) rotate(*t, rotation);
     strain_new_[i] = s.strain + embed(0.5 * (L + L.transpose()) * dt_);
     if (options_.damage) p_.equivalent_strain[i] = material::local_equivalent_strain(parameters_, options_, s, strain_new_[i]);
   }

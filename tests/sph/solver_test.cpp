@@ -328,9 +328,12 @@ TEST(Solver, RigidSpinRotatesTheStressObjectively) {
   std::printf("after %.4f rad in %ld steps, of q0 = %.4e Pa: |dp| %.2e, |dq| %.2e, |sigma - Q sigma0 Q^T| %.2e\n",
               angle, steps, q0, pressure / q0, von_mises / q0, rotated / q0);
   EXPECT_GT(q0, 1e6);  // a deviatoric stress, 2G·2e-3 ≈ 1.4 MPa in the von Mises norm
-  EXPECT_LT(pressure, 1e-9 * q0);
-  EXPECT_LT(von_mises, 5e-3 * q0);
-  EXPECT_LT(rotated, 5e-3 * q0);
+  // Q·σ·Qᵀ with an orthogonal Q keeps p and q to round-off (~1e-16 a step, 1571 steps); the step
+  // angle 2·atan(θ/2) = θ − θ³/12 lags θ = ωΔt = 1e-3 by 8e-11, 1.3e-7 rad over the turn, so
+  // σ − Q(angle)σ0Qᵀ ≈ 2·1.3e-7·q0 (a deviator turned by δ moves by 2δ of its norm).
+  EXPECT_LT(pressure, 1e-11 * q0);
+  EXPECT_LT(von_mises, 1e-11 * q0);
+  EXPECT_LT(rotated, 1e-6 * q0);
 }
 
 TEST(Solver, NonFiniteVelocityStopsWithStepParticleAndQuantity) {
