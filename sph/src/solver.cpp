@@ -31,9 +31,15 @@ Tensor2 embed(const Eigen::Matrix2d& m) {
 
 // The rotation of one step with the Jaumann spin W = skew(L)Δt, integrated by Hughes & Winget
 // (1980): Q = (1 − W/2)⁻¹(1 + W/2) is exactly orthogonal, so T ← Q·T·Qᵀ keeps T's invariants to
-// round-off (T + W·T − T·W grows ‖T‖ by O(|W|²) every step). docs/model.md §3.
-Tensor2 step_rotation(const Tensor2& spin) {
-  return (Tensor2::Identity() - 0.5 * spin).inverse() * (Tensor2::Identity() + 0.5 * spin);
+// round-off (T + W·T − T·W grows ‖T‖ by O(|W|²) every step). docs/model.md §3. In the plane,
+// with w = W_yx, Q = [[1 − w²/4, −w], [w, 1 − w²/4]]/(1 + w²/4).
+Tensor2 step_rotation(const Eigen::Matrix2d& L, double dt) {
+  const double w = 0.5 * (L(1, 0) - L(0, 1)) * dt, scale = 1.0 / (1.0 + 0.25 * w * w);
+  Tensor2 q = Tensor2::Identity();
+  q(0, 0) = q(1, 1) = (1.0 - 0.25 * w * w) * scale;
+  q(1, 0) = w * scale;
+  q(0, 1) = -w * scale;
+  return q;
 }
 void rotate(Tensor2& t, const Tensor2& rotation) { t = rotation * t * rotation.transpose(); }
 
@@ -211,7 +217,7 @@ void Solver::update_material() {
 #pragma omp parallel for schedule(static)
   for (int i = 0; i < domain; ++i) {
     const Eigen::Matrix2d& L = p_.velocity_gradient[i];
-    const Tensor2 rotation = step_rotation(embed(0.5 * (L - L.transpose()) * dt_));
+    const Tensor2 rotation = step_rotation(L, dt_);
     material::State& s = p_.state[i];
     for (Tensor2* t : {&s.strain, &s.elastic_strain, &s.plastic_strain, &s.stress}) rotate(*t, rotation);
     strain_new_[i] = s.strain + embed(0.5 * (L + L.transpose()) * dt_);
