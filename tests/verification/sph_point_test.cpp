@@ -1,15 +1,17 @@
 // The SPH against the material point of `crushband point` (docs/model.md §2–3): an unnotched Tuffeau
-// block at σ_c = −4 MPa between frictionless platens, confined on its free sides, is compressed in
-// plane strain through yield (γ_a ≈ 0.43 %) and into damage (the point's onset at γ_a ≈ 0.80 %).
-// The point is driven on the same path: σ_xx = σ_c, ε_zz = 0, prescribed ε_yy.
+// block at σ_c = −4 MPa between frictionless platens, confined on its free sides, with the default
+// integral damage, is compressed in plane strain through yield (γ_a ≈ 0.43 %) and into damage (the
+// point's onset at γ_a ≈ 0.80 %). The point is driven on the same path: σ_xx = σ_c, ε_zz = 0,
+// prescribed ε_yy, with the local ε̄ (which the nonlocal average of a homogeneous field equals).
 //
-// Measured (kernel correction on): the SPH platen stress is first-order low, 12 %/6 % in the elastic
-// range and 7.1 %/3.7 % after yield at 10×20/20×40 particles, and p_c (particle mean) 1.0 %/0.5 %
-// less hardened. Two boundary layers of a few particles cause it: the platen rows see rigid dummies,
-// which makes them compliant (the interior ε_yy is 0.87 γ_a at 10×20), and the truncated kernel at
-// the free sides transmits less force through the platen than W·(σ_yy − σ_c) (6 % at 10×20) while
-// the particles' stress is uniform and follows the point at the interior strain. Neither resolution
-// meets 2 %; the Richardson extrapolation 2·e(20×40) − e(10×20) of the error does, with 0.3 %.
+// Measured (kernel correction on): the SPH platen stress q_d is first-order low, up to 13 %/6.7 % in
+// the elastic range and 7.1 %/3.7 % after yield at 10×20/20×40 particles, and p_c (particle mean)
+// 1.0 %/0.5 % less hardened. Two boundary layers of a few particles cause it: the platen rows see
+// rigid dummies, which makes them compliant (the interior ε_yy is 0.87 γ_a at 10×20), and the
+// truncated kernel at the free sides transmits 5.5 % less force through the platen than
+// W·(σ_yy − σ_c) at 10×20, while the particles' stress is uniform and follows the point at the
+// interior strain. Neither resolution meets 2 %; the Richardson extrapolation 2·e(20×40) − e(10×20)
+// of the error does: ≤ 1.7 % in the elastic range (residual start-up ringing), ≤ 0.4 % after yield.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -31,7 +33,7 @@ constexpr double yield_window = 0.0078;  // the last compared γ_a, before the p
 constexpr long point_steps = 4600;       // 2e-6 of ε_yy per step
 
 // nx × 2nx particles at Δ = 1 mm. The platen moves at 1e-3 c_s and the particles start with the
-// homogeneous elastic velocity field of that motion, so no start-up wave rings through the block.
+// homogeneous elastic velocity field of that motion, so only the boundary layers ring at the start.
 // C0 = 0.25 instead of 0.1: measured, it moves the platen stress by < 0.2 % on this path.
 scene::Scene homogeneous_block(long nx) {
   scene::Scene s;
@@ -79,8 +81,9 @@ SphRun run_sph(long nx) {
   const scene::Scene sc = homogeneous_block(nx);
   sph::Solver s(sc);
   const double rate = -sc.loading.platen_speed / s.specimen().height, nu = sc.model.parameters.nu;
-  for (int i = 0; i < int(s.particles().domain); ++i)  // ε̇_xx = −ν/(1 − ν)·ε̇_yy keeps σ_xx = σ_c
-    s.velocities().col(i) = Eigen::Vector2d(-nu / (1 - nu) * rate * s.particles().x(0, i), rate * s.particles().x(1, i));
+  const sph::Particles& p = s.particles();
+  for (int i = 0; i < int(p.domain); ++i)  // ε̇_xx = −ν/(1 − ν)·ε̇_yy keeps σ_xx = σ_c
+    s.velocities().col(i) = Eigen::Vector2d(-nu / (1 - nu) * rate * p.x(0, i), rate * p.x(1, i));
   SphRun run;
   while (!s.finished()) {
     s.step();
@@ -146,7 +149,8 @@ TEST_F(SphAgainstPoint, ThroughYieldThePlatenStressAndPcConvergeToThePoint) {
   const double hardening = std::abs(point_at(yield_window).pc - p.pc0);
   ASSERT_GT(hardening, 0.05 * std::abs(p.pc0));  // it yielded and hardened
   double worst_coarse = 0, worst_fine = 0, worst_q = 0, worst_pc = 0, worst_balance = 0, order = 0;
-  const auto first_plastic = std::find_if(point.begin(), point.end(), [](const material::State& s) { return s.plastic; });
+  const auto first_plastic =
+      std::find_if(point.begin(), point.end(), [](const material::State& s) { return s.plastic; });
   const double yield = 1.0 - std::exp(first_plastic->strain(1, 1));
   std::size_t k = 14;
   for (; k < coarse.rows.size() && coarse.rows[k].strain <= yield_window; ++k) {
@@ -155,27 +159,29 @@ TEST_F(SphAgainstPoint, ThroughYieldThePlatenStressAndPcConvergeToThePoint) {
     const double ef = f.differential / point_at(f.strain).differential - 1.0;
     const double pc_extrapolated = 2 * (f.pc - point_at(f.strain).pc) - (c.pc - point_at(c.strain).pc);
     EXPECT_LT(std::abs(2 * ef - ec), 0.02) << "q_d at gamma_a " << c.strain;
-    if (std::abs(c.strain - yield - 2.5e-4) > 2.5e-4)
+    const bool just_past_yield = c.strain >= yield && c.strain <= yield + 5e-4;
+    if (!just_past_yield) {
       EXPECT_LT(std::abs(pc_extrapolated), 0.02 * hardening) << "p_c at gamma_a " << c.strain;
+      worst_pc = std::max(worst_pc, std::abs(pc_extrapolated) / hardening);
+    }
     EXPECT_EQ(c.max_damage, 0.0) << c.strain;
     EXPECT_EQ(f.max_damage, 0.0) << f.strain;
     worst_coarse = std::max(worst_coarse, std::abs(ec));
     worst_fine = std::max(worst_fine, std::abs(ef));
     worst_q = std::max(worst_q, std::abs(2 * ef - ec));
-    if (std::abs(c.strain - yield - 2.5e-4) > 2.5e-4)
-      worst_pc = std::max(worst_pc, std::abs(pc_extrapolated) / hardening);
     worst_balance = std::max({worst_balance, std::abs(c.balance), std::abs(f.balance)});
     order = std::log2(ec / ef);
   }
   const Row &c = coarse.rows[k - 1], &f = fine.rows[k - 1];
-  std::printf("q_d vs point: worst |error| %.2f %% (10x20), %.2f %% (20x40), Richardson %.2f %%, order at the end %.2f\n"
+  std::printf("q_d vs point: worst |error| %.2f %% (10x20), %.2f %% (20x40), Richardson %.2f %%, "
+              "order at the end %.2f\n"
               "p_c: worst Richardson error %.2f %% of the hardening %.3f MPa; top/bottom platen force %.2e apart; "
               "Ekin/Wext at the end %.2e (10x20), %.2e (20x40)\n",
               100 * worst_coarse, 100 * worst_fine, 100 * worst_q, order, 100 * worst_pc, hardening / 1e6,
               worst_balance, c.quasi_static, f.quasi_static);
   EXPECT_NEAR(order, 1.0, 0.3);
   // Quasi-static: the platens carry the same force, and E_kin/W_ext is that of the imposed steady
-  // motion, (1/6)ρ v_p²·(1 + …)/(q_d γ_a) ≈ 7e-3, not of waves.
+  // motion, ρv_p²/6 = 170 J/m³ over W_ext/(WH) ≈ 2.5e4 J/m³ at 0.78 % (7e-3), not of waves.
   EXPECT_LT(worst_balance, 0.01);
   EXPECT_LT(std::max(c.quasi_static, f.quasi_static), 0.01);
 }
@@ -209,9 +215,10 @@ TEST_F(SphAgainstPoint, PeakStressAndItsStrainConvergeToThePointAtDamageOnset) {
     const auto after = std::find_if(run->rows.begin(), run->rows.end(),
                                     [&](const Row& r) { return r.strain >= run->peak.strain + 5e-4; });
     ASSERT_NE(after, run->rows.end());
-    std::printf("  at the peak mean d %.4f, max d %.4f; %.5f past the peak: mean d %.3f (point %.3f), spread max d - mean %.3f\n",
-                run->peak.mean_damage, run->peak.max_damage, after->strain - run->peak.strain, after->mean_damage, point_at(after->strain).damage,
-                after->max_damage - after->mean_damage);
+    std::printf("  at the peak mean d %.4f, max d %.4f; %.5f past the peak: mean d %.3f (point %.3f), "
+                "max d - mean %.3f\n",
+                run->peak.mean_damage, run->peak.max_damage, after->strain - run->peak.strain, after->mean_damage,
+                point_at(after->strain).damage, after->max_damage - after->mean_damage);
     EXPECT_GT(after->mean_damage, 0.1);
   }
 }
