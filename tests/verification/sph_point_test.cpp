@@ -7,10 +7,9 @@
 // Measured (kernel correction on): the SPH platen stress q_d is first-order low, up to 13 %/6.7 % in
 // the elastic range and 7.1 %/3.7 % after yield at 10×20/20×40 particles, and p_c (particle mean)
 // 1.0 %/0.5 % less hardened. Two boundary layers of a few particles cause it: the platen rows see
-// rigid dummies, which makes them compliant (the interior ε_yy is 0.87 γ_a at 10×20), and the
-// truncated kernel at the free sides transmits 5.5 % less force through the platen than
-// W·(σ_yy − σ_c) at 10×20, while the particles' stress is uniform and follows the point at the
-// interior strain. Neither resolution meets 2 %; the Richardson extrapolation 2·e(20×40) − e(10×20)
+// rigid dummies, so the particles' mean ε_yy is only 0.94 (0.97) of ln(1 − γ_a), and the truncated
+// kernel at the free sides transmits 5.5 % less force through the platen than W·(σ_yy − σ_c) at
+// 10×20, while the particles' stress is uniform and follows the point at their mean strain to 0.03 %. Neither resolution meets 2 %; the Richardson extrapolation 2·e(20×40) − e(10×20)
 // of the error does: ≤ 1.7 % in the elastic range (residual start-up ringing), ≤ 0.4 % after yield.
 #include <gtest/gtest.h>
 
@@ -57,6 +56,7 @@ scene::Scene homogeneous_block(long nx) {
 
 struct Row {
   double strain = 0, differential = 0, balance = 0, pc = 0, mean_damage = 0, max_damage = 0, quasi_static = 0;
+  double particle_strain = 0, particle_differential = 0;  // means of ε_yy and σ_c − σ_yy over the particles
 };
 
 struct SphRun {
@@ -73,6 +73,8 @@ Row row_of(const sph::Solver& s) {
   for (int i = 0; i < int(p.domain); ++i) {
     r.pc += p.state[i].pc / double(p.domain);
     r.mean_damage += p.state[i].damage / double(p.domain);
+    r.particle_strain += p.state[i].strain(1, 1) / double(p.domain);
+    r.particle_differential += (confining - p.stress[i](1, 1)) / double(p.domain);
   }
   return r;
 }
@@ -94,13 +96,15 @@ SphRun run_sph(long nx) {
   return run;
 }
 
-// The point's q_d, as a force per initial width (× exp ε_xx, the lateral stretch), and its p_c and d.
+// The point's q_d, as a force per initial width (× exp ε_xx, the lateral stretch) for the platen
+// and as the stress for the particles, and its p_c and d.
 struct PointValues {
-  double differential, pc, damage;
+  double differential, stress, pc, damage;
 };
 
 PointValues point_values(const material::State& s) {
-  return {(confining - s.stress(1, 1)) * std::exp(s.strain(0, 0)), s.pc, s.damage};
+  const double q = confining - s.stress(1, 1);
+  return {q * std::exp(s.strain(0, 0)), q, s.pc, s.damage};
 }
 
 // The SPH strain is the integral of sym(L)Δt, the logarithmic strain: γ_a maps to ε_yy = ln(1 − γ_a).
@@ -119,14 +123,16 @@ class SphAgainstPoint : public ::testing::Test {
     verification::run_point_path(c, false, [](const verification::PointRecord& r) { point.push_back(r.state); });
   }
 
+  static PointValues point_at(double axial_strain) { return point_at_strain(point_strain(axial_strain)); }
   // Linear in ε_yy between the point's steps.
-  static PointValues point_at(double axial_strain) {
-    const double x = point_strain(axial_strain) / point_strain(final_strain) * double(point_steps);
+  static PointValues point_at_strain(double eps_yy) {
+    const double x = eps_yy / point_strain(final_strain) * double(point_steps);
     const long k = std::clamp(long(x), 0L, point_steps - 1);
     const double w = x - double(k);
     const PointValues a = point_values(point[std::size_t(k)]), b = point_values(point[std::size_t(k + 1)]);
-    return {(1 - w) * a.differential + w * b.differential, (1 - w) * a.pc + w * b.pc,
-            (1 - w) * a.damage + w * b.damage};
+    auto mix = [&](double PointValues::*v) { return (1 - w) * a.*v + w * b.*v; };
+    return {mix(&PointValues::differential), mix(&PointValues::stress), mix(&PointValues::pc),
+            mix(&PointValues::damage)};
   }
 
   static inline SphRun coarse, fine;
@@ -143,12 +149,15 @@ class SphAgainstPoint : public ::testing::Test {
 // yield the current hardening is 0), except within 0.05 % of γ_a after the point's yield, where the
 // yield of the SPH runs lags by their compliance (0.03 % at 10×20) and the error is not smooth in Δ.
 // d: the plastic driver starts damage only once ε_eq(εᵖ) reaches κ0, which the point does at
-// 0.80 %: d = 0 exactly.
+// 0.80 %: d = 0 exactly. And without the boundary layers, at each resolution: the particles' mean
+// σ_c − σ_yy against the point at their mean ε_yy within 0.5 % (the same law on the same strain;
+// what remains is the non-uniformity near the boundary layers, measured 0.03 %).
 TEST_F(SphAgainstPoint, ThroughYieldThePlatenStressAndPcConvergeToThePoint) {
   const material::Parameters p = *material::preset("tuffeau");
   const double hardening = std::abs(point_at(yield_window).pc - p.pc0);
   ASSERT_GT(hardening, 0.05 * std::abs(p.pc0));  // it yielded and hardened
   double worst_coarse = 0, worst_fine = 0, worst_q = 0, worst_pc = 0, worst_balance = 0, order = 0;
+  double worst_particles = 0;
   const auto first_plastic =
       std::find_if(point.begin(), point.end(), [](const material::State& s) { return s.plastic; });
   const double yield = 1.0 - std::exp(first_plastic->strain(1, 1));
@@ -166,6 +175,11 @@ TEST_F(SphAgainstPoint, ThroughYieldThePlatenStressAndPcConvergeToThePoint) {
     }
     EXPECT_EQ(c.max_damage, 0.0) << c.strain;
     EXPECT_EQ(f.max_damage, 0.0) << f.strain;
+    for (const Row* r : {&c, &f}) {
+      const double e = r->particle_differential / point_at_strain(r->particle_strain).stress - 1.0;
+      EXPECT_LT(std::abs(e), 0.005) << "particle stress at gamma_a " << r->strain;
+      worst_particles = std::max(worst_particles, std::abs(e));
+    }
     worst_coarse = std::max(worst_coarse, std::abs(ec));
     worst_fine = std::max(worst_fine, std::abs(ef));
     worst_q = std::max(worst_q, std::abs(2 * ef - ec));
@@ -176,9 +190,12 @@ TEST_F(SphAgainstPoint, ThroughYieldThePlatenStressAndPcConvergeToThePoint) {
   std::printf("q_d vs point: worst |error| %.2f %% (10x20), %.2f %% (20x40), Richardson %.2f %%, "
               "order at the end %.2f\n"
               "p_c: worst Richardson error %.2f %% of the hardening %.3f MPa; top/bottom platen force %.2e apart; "
-              "Ekin/Wext at the end %.2e (10x20), %.2e (20x40)\n",
+              "Ekin/Wext at the end %.2e (10x20), %.2e (20x40)\n"
+              "particle-mean sigma_c - sigma_yy vs point at the particle-mean eps_yy (%.4f, %.4f of ln(1 - gamma_a)): "
+              "worst %.3f %%\n",
               100 * worst_coarse, 100 * worst_fine, 100 * worst_q, order, 100 * worst_pc, hardening / 1e6,
-              worst_balance, c.quasi_static, f.quasi_static);
+              worst_balance, c.quasi_static, f.quasi_static, c.particle_strain / point_strain(c.strain),
+              f.particle_strain / point_strain(f.strain), 100 * worst_particles);
   EXPECT_NEAR(order, 1.0, 0.3);
   // Quasi-static: the platens carry the same force, and E_kin/W_ext is that of the imposed steady
   // motion, ρv_p²/6 = 170 J/m³ over W_ext/(WH) ≈ 2.5e4 J/m³ at 0.78 % (7e-3), not of waves.
