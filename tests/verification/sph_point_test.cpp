@@ -9,8 +9,9 @@
 // 1.0 %/0.5 % less hardened. Two boundary layers of a few particles cause it: the platen rows see
 // rigid dummies, so the particles' mean ε_yy is only 0.94 (0.97) of ln(1 − γ_a), and the truncated
 // kernel at the free sides transmits 5.5 % less force through the platen than W·(σ_yy − σ_c) at
-// 10×20, while the particles' stress is uniform and follows the point at their mean strain to 0.03 %. Neither resolution meets 2 %; the Richardson extrapolation 2·e(20×40) − e(10×20)
-// of the error does: ≤ 1.7 % in the elastic range (residual start-up ringing), ≤ 0.4 % after yield.
+// 10×20, while the particles' stress is uniform and follows the point at their mean strain to
+// 0.03 %. Neither resolution meets 2 %; the Richardson extrapolation 2·e(20×40) − e(10×20) of the
+// error does: ≤ 1.7 % in the elastic range (residual start-up ringing), ≤ 0.4 % after yield.
 #include <gtest/gtest.h>
 
 #include <algorithm>
