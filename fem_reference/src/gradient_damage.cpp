@@ -678,6 +678,10 @@ struct GradientDamageSolver::Impl {
         first_u = std::max({ru, force_floor, std::abs(F0) * 1e-3});
         first_e = std::max(re, field_floor);
       }
+      // The committed state is in equilibrium: as the displacement Newton measures against its
+      // predictor's residual, this one measures against that of its first step (else the
+      // tolerance asks for 1e-12|F0|, below the rounding of a strongly softened bar).
+      if (it == 1) first_u = std::max(first_u, ru);
       report.residuals.push_back(ru / first_u);
       report.nonlocal_residuals.push_back(re / first_e);
       report.iterations = it;
@@ -721,6 +725,11 @@ struct GradientDamageSolver::Impl {
       // The bordered step with an approximate g_a can overshoot: at most one initial load step of
       // platen travel per iteration, the whole correction scaled alike.
       double dlambda = -(g + ga_x1) / denominator, scale = 1.0;
+      // An iterate where no damage grows (the committed one: ε̄ = κ) has the unloading tangent, and
+      // an elastic step dissipates nothing to first order: the denominator is rounding and so is
+      // the step's sign. Unloading would stay elastic and Newton would cycle there; step the way
+      // the platen force works, which loads.
+      if (dissipation && std::abs(denominator) <= 1e-8 * std::abs(F0) && dlambda * F0 < 0.0) dlambda = -dlambda;
       const double largest = settings.initial_step * scene.geometry.height;
       if (std::abs(dlambda) > largest) scale = largest / std::abs(dlambda), dlambda *= scale;
       solution.add(scale, x1, dlambda, x2);

@@ -429,8 +429,9 @@ TEST(Fem, StepDissipationIsZeroInElasticStepsAndPositiveInPlasticOnes) {
 
 // Peerlings' bar with exponential softening (a = 0.99, b = 1000): once damage grows, the
 // dissipation control (bordered Newton on the energy each step dissipates) follows the bar past
-// its peak with quadratic convergence. At these parameters displacement control passes the peak
-// too (no snap-back), which gives the reference peak.
+// its peak with quadratic convergence, down to the target of 20 % of the peak force with no
+// diagnostic (a path that stops at its minimum step fails). At these parameters displacement
+// control passes the peak too (no snap-back), which gives the reference peak.
 TEST(Fem, DissipationControlFollowsThePeerlingsBarPastItsPeak) {
   auto weak = [](double, double y) { return std::abs(y - 50.0) < 5.0 ? 0.9 : 1.0; };
   auto run = [&](scene::PathControl control) {
@@ -456,14 +457,16 @@ TEST(Fem, DissipationControlFollowsThePeerlingsBarPastItsPeak) {
     std::printf("%s: peak %.5f, lowest force past it %.4f, at most %d Newton iterations there, %ld steps, %s\n",
                 control == scene::PathControl::dissipation ? "dissipation" : "displacement", peak, lowest_after_peak,
                 most_iterations_past_peak, state.steps, path.diagnostic.c_str());
+    EXPECT_EQ(path.diagnostic, "") << (control == scene::PathControl::dissipation ? "dissipation" : "displacement");
     return std::tuple{peak, lowest_after_peak, most_iterations_past_peak};
   };
   const auto [peak_u, low_u, its_u] = run(scene::PathControl::displacement);
   const auto [peak_d, low_d, its_d] = run(scene::PathControl::dissipation);
   EXPECT_NEAR(peak_d / peak_u, 1.0, 1e-3);
-  EXPECT_LT(low_d, 0.98 * peak_d);  // on the softening branch
+  EXPECT_LE(low_d, 0.2 * peak_d);  // the path reached its target on the softening branch
+  EXPECT_LE(low_u, 0.2 * peak_u);
   EXPECT_LE(its_d, 8);
-  (void)low_u, (void)its_u;
+  (void)its_u;
 }
 
 namespace {
