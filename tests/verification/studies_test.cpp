@@ -5,10 +5,13 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <numbers>
+#include <sstream>
 
 #include "crushband/io/csv.hpp"
 #include "crushband/scene/input.hpp"
+#include "crushband/verification/laplacian.hpp"
 #include "crushband/verification/studies.hpp"
 #include "crushband/verification/suites.hpp"
 
@@ -118,17 +121,77 @@ TEST(Studies, AnUnfinishedFemRunIsResumedNotReused) {
   EXPECT_TRUE(run_case(c, o).reused);
 }
 
+namespace {
+// laplacian.csv as text cells by column name (its field column is a name, and the first order of
+// a series is empty).
+std::vector<std::map<std::string, std::string>> read_text_table(const fs::path& file) {
+  std::ifstream in(file);
+  std::string line, cell;
+  std::getline(in, line);
+  std::vector<std::string> names;
+  for (std::stringstream header(line); std::getline(header, cell, ',');) names.push_back(cell);
+  std::vector<std::map<std::string, std::string>> rows;
+  while (std::getline(in, line)) {
+    std::stringstream values(line + ",");  // so that an empty last cell is read
+    auto& row = rows.emplace_back();
+    for (const std::string& name : names) std::getline(values, row[name], ',');
+  }
+  return rows;
+}
+
+double number_in(const std::map<std::string, std::string>& row, const std::string& column) {
+  return std::stod(row.at(column));
+}
+
+TestField field_named(const std::string& name) {
+  for (TestField f : {TestField::sine, TestField::quadratic, TestField::quadratic_surface})
+    if (to_string(f) == name) return f;
+  throw std::invalid_argument("no field " + name);
+}
+}  // namespace
+
+// The Laplacian suite's table holds the library's numbers, and they show its three regimes:
+//  - every row at 40 cells is morris_laplacian_error of its setup, to the 6 digits written
+//    (5e-6 relative), and every order is the log-ratio of its row and the one before (the
+//    errors' 6 digits and the order's 3 give 5e-3);
+//  - at fixed h with k_h = 6.4 the error is the continuum floor O(h²): order 2 ± 0.15 in h;
+//  - at fixed k_h the quadratic stalls at one discrete floor (equal rows), and the 20 %
+//    disordered set and the free surface grow as 1/Δ (order −1 ± 0.1 at the finest pair).
 TEST(Studies, AnalyticSuitesWriteTheirTablesAndUnknownSuitesAreInputErrors) {
   SuiteOptions o;
   o.out = fs::temp_directory_path() / "crushband_studies_test" / "verify";
   o.figures = false;
   const SuiteReport r = run_suite("laplacian", o);
-  EXPECT_TRUE(fs::exists(o.out / "laplacian" / "laplacian.csv"));
-  std::ifstream table(o.out / "laplacian" / "laplacian.csv");
-  std::string line;
-  int rows = -1;  // the header
-  while (std::getline(table, line)) ++rows;
-  EXPECT_EQ(rows, 5 * 5 + 3 * 3);
   EXPECT_FALSE(r.lines.empty());
+  const auto rows = read_text_table(o.out / "laplacian" / "laplacian.csv");
+  ASSERT_EQ(rows.size(), 5u * 5 + 3 * 3);
+  std::map<int, std::vector<std::pair<double, double>>> series;  // id: (Δ, L2 error) per row
+  for (const auto& row : rows) {
+    const int id = std::stoi(row.at("series"));
+    const double delta = number_in(row, "delta"), l2 = number_in(row, "l2_error");
+    if (row.at("cells") == "40") {
+      LaplacianSetup setup;
+      setup.field = field_named(row.at("field"));
+      setup.cells = 40;
+      setup.h = number_in(row, "h");
+      setup.disorder = number_in(row, "disorder");
+      setup.seed = 20261214;
+      EXPECT_NEAR(l2 / morris_laplacian_error(setup).l2, 1.0, 5e-6) << id;
+    }
+    if (!series[id].empty()) {
+      const auto [previous_delta, previous] = series[id].back();
+      EXPECT_NEAR(number_in(row, "l2_order"), std::log(previous / l2) / std::log(previous_delta / delta), 5e-3) << id;
+    }
+    series[id].emplace_back(delta, l2);
+  }
+  auto order = [](std::pair<double, double> coarse, std::pair<double, double> fine) {
+    return std::log(coarse.second / fine.second) / std::log(coarse.first / fine.first);
+  };
+  // The k_h = 6.4 rows of h = 0.16, 0.08, 0.04 (series 3, 4, 5): the error against h.
+  const double floor[] = {series[3].back().second, series[4].back().second, series[5].back().second};
+  EXPECT_NEAR(std::log2(floor[0] / floor[1]), 2.0, 0.15);
+  EXPECT_NEAR(std::log2(floor[1] / floor[2]), 2.0, 0.15);
+  for (const auto& [delta, l2] : series[2]) EXPECT_NEAR(l2 / series[2].front().second, 1.0, 1e-5) << delta;
+  for (int id : {7, 8}) EXPECT_NEAR(order(series[id][3], series[id][4]), -1.0, 0.1) << id;
   EXPECT_THROW(run_suite("kernels", o), scene::InputError);
 }
