@@ -35,9 +35,10 @@ crushband_test(verification_tests verification/material_point_driver_test.cpp ve
 target_compile_definitions(verification_tests PRIVATE CRUSHBAND_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(verification_tests PRIVATE verification)
 
-# The two fast suites end to end, as a user runs them (each prints its figures).
+# The two fast suites end to end, as a user runs them (each prints its figures); the values of
+# their tables are checked by verify_tables.py.
 add_test(NAME e2e.verify_kernel_laplacian
-         COMMAND bash -c "set -e; $<TARGET_FILE:crushband> verify kernel --out verify_e2e; $<TARGET_FILE:crushband> verify laplacian --out verify_e2e; test -s verify_e2e/kernel/lattice_moments.png; test -s verify_e2e/laplacian/laplacian.png")
+         COMMAND bash -c "set -e; $<TARGET_FILE:crushband> verify kernel --out verify_e2e; $<TARGET_FILE:crushband> verify laplacian --out verify_e2e; test -s verify_e2e/kernel/lattice_moments.png; test -s verify_e2e/laplacian/laplacian.png; python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/verify_tables.py verify_e2e")
 set_tests_properties(e2e.verify_kernel_laplacian PROPERTIES LABELS e2e TIMEOUT 120)
 
 add_test(NAME e2e.point_cases
