@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # End-to-end: `crushband fem` on a coarse, short version of the default scene writes the curve,
 # the VTU series with its pvd index, the cell table and the figures (PNG + PDF, redrawn by their
-# scripts from another folder); bad [fem] values exit 2.
+# scripts from another folder); the curve's elastic rows have a modulus within the plane-strain
+# bounds of the notched specimen (check_fem_curve.py); bad [fem] values exit 2.
 set -euo pipefail
-exe=$1 cases=$2 out=$(mktemp -d)
+exe=$1 cases=$2 out=$(mktemp -d) here=$(dirname "$0")
 trap 'rm -rf "$out"' EXIT
 sed -e 's/^element_size = 0.5e-3 .*/element_size = 2.0e-3/' -e 's/^final_strain = 0.018 .*/final_strain = 0.002/' \
   "$cases/bentheim_notched.toml" > "$out/coarse.toml"
@@ -19,6 +20,7 @@ for fig in force_strain final_state; do
 done
 rows=$(($(wc -l < "$out/fem/curve.csv") - 1))
 [ "$rows" -ge 2 ] || { echo "curve has $rows rows"; exit 1; }
+python3 "$here/check_fem_curve.py" "$out/coarse.toml" "$out/fem"
 grep -q 'Name="eps_acc_p"' "$out/fem/solution_0.vtu" || { echo "no eps_acc_p in the VTU"; exit 1; }
 echo "ok: fem run ($(grep finished "$out/fem.log"))"
 sed -e 's/^degree_displacement = 2/degree_displacement = 7/' "$cases/bentheim_notched.toml" > "$out/bad_fem.toml"

@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
 # End-to-end: `crushband point` on every shipped case writes a CSV with a header and one row per
-# step; `crushband bifurcation` writes 361 angles; bad input exits non-zero naming the key.
+# step whose values follow the model's closed forms (check_point.py: the elastic rows from E and
+# ν, the final p, q and d from the elastic, damage and hardening laws and the yield surface);
+# `crushband bifurcation` writes 361 angles; bad input exits non-zero naming the key.
 set -euo pipefail
-exe=$1 cases=$2 out=$(mktemp -d)
+exe=$1 cases=$2 out=$(mktemp -d) here=$(dirname "$0")
 trap 'rm -rf "$out"' EXIT
 header="step,eps_xx,eps_yy,eps_zz,eps_xy,sig_xx,sig_yy,sig_zz,sig_xy,p,q,pc,d,kappa,eps_v_p,eps_acc_p"
 for f in "$cases"/*.toml; do
@@ -15,6 +17,7 @@ for f in "$cases"/*.toml; do
   [ "$rows" -eq $((steps + 1)) ] || { echo "$name: $rows rows for $steps steps"; exit 1; }
   if grep -qiE "nan|inf" "$out/$name.csv"; then echo "$name: non-finite values"; exit 1; fi
   echo "ok: $name ($rows rows)"
+  python3 "$here/check_point.py" "$f" "$out/$name.csv" || { echo "$name: values off the closed forms"; exit 1; }
 done
 "$exe" bifurcation "$cases/tuffeau_plane_strain.toml" --out "$out/bif.csv"
 [ "$(wc -l < "$out/bif.csv")" -eq 362 ] || { echo "bifurcation: wrong row count"; exit 1; }
