@@ -300,12 +300,16 @@ TEST(Solver, DensityFollowsTheVolumeUnderUniformCompression) {
 
 // Objectivity (docs/model.md §3): a free body given a deviatoric stress by pure shear, then spun
 // rigidly through a quarter turn, v = ω × (x − c). With the kernel correction L is exact for these
-// linear fields, so the stress changes only by the Jaumann rotation: p is kept to round-off, and
-// σ turns into QσQᵀ. The explicit update T + WT − TW grows the deviator by √(1 + (2ωΔt)²) per step,
-// so q drifts by about 2 θ ωΔt = 3.1e-3 after θ = π/2 at ωΔt = 1e-3: the bounds are 5e-3 of q.
-TEST(Solver, RigidSpinRotatesTheStressObjectively) {
+// linear fields, so the stress changes only by the objective rotation T ← QTQᵀ, Q orthogonal:
+// p and q are kept to round-off (~1e-16 a step over 1571 steps). The step angle 2·atan(θ/2) =
+// θ − θ³/12 lags θ = ωΔt = 1e-3 by 8e-11, 1.3e-7 rad over the turn, so σ − Q(angle)σ0Qᵀ ≈
+// 2·1.3e-7·q0 (a deviator turned by δ moves by 2δ of its norm). The secant form recomputes σ from
+// the rotated εᵉ; the incremental one carries σ itself, so both are spun.
+namespace {
+void spin_keeps_the_stress_invariants(material::StressForm form) {
   scene::Scene sc = elastic_block(12, 12);
   sc.sph->kernel_correction = true;
+  sc.model.options.stress_form = form;
   Solver s(sc, sph::generate_specimen(sc.geometry, sc.sph->spacing, 0));
   const double shear = 1e-3 / (200 * s.time_step());  // ε_xx = −ε_yy = 1e-3 over 200 steps
   prescribe(s, 200, [&](const Eigen::Vector2d& r) { return Eigen::Vector2d(shear * r.x(), -shear * r.y()); });
@@ -325,15 +329,19 @@ TEST(Solver, RigidSpinRotatesTheStressObjectively) {
     von_mises = std::max(von_mises, std::abs(material::von_mises(p.stress[i]) - material::von_mises(s0)));
     rotated = std::max(rotated, (p.stress[i] - Q * s0 * Q.transpose()).norm());
   }
-  std::printf("after %.4f rad in %ld steps, of q0 = %.4e Pa: |dp| %.2e, |dq| %.2e, |sigma - Q sigma0 Q^T| %.2e\n",
-              angle, steps, q0, pressure / q0, von_mises / q0, rotated / q0);
+  std::printf("%s: after %.4f rad in %ld steps, of q0 = %.4e Pa: |dp| %.2e, |dq| %.2e, |sigma - Q sigma0 Q^T| %.2e\n",
+              std::string(material::to_string(form)).c_str(), angle, steps, q0, pressure / q0, von_mises / q0,
+              rotated / q0);
   EXPECT_GT(q0, 1e6);  // a deviatoric stress, 2G·2e-3 ≈ 1.4 MPa in the von Mises norm
-  // Q·σ·Qᵀ with an orthogonal Q keeps p and q to round-off (~1e-16 a step, 1571 steps); the step
-  // angle 2·atan(θ/2) = θ − θ³/12 lags θ = ωΔt = 1e-3 by 8e-11, 1.3e-7 rad over the turn, so
-  // σ − Q(angle)σ0Qᵀ ≈ 2·1.3e-7·q0 (a deviator turned by δ moves by 2δ of its norm).
   EXPECT_LT(pressure, 1e-11 * q0);
   EXPECT_LT(von_mises, 1e-11 * q0);
   EXPECT_LT(rotated, 1e-6 * q0);
+}
+}  // namespace
+
+TEST(Solver, RigidSpinRotatesTheStressObjectively) {
+  spin_keeps_the_stress_invariants(material::StressForm::secant);
+  spin_keeps_the_stress_invariants(material::StressForm::incremental);
 }
 
 TEST(Solver, NonFiniteVelocityStopsWithStepParticleAndQuantity) {
