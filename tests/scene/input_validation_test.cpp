@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include "../scratch_dir.hpp"
 
 #include "crushband/scene/point_case.hpp"
 
@@ -13,7 +14,7 @@ namespace fs = std::filesystem;
 namespace {
 
 fs::path write(const std::string& name, const std::string& text) {
-  const fs::path dir = fs::temp_directory_path() / "crushband_scene_test";
+  const fs::path dir = crushband::testing::scratch_dir();
   fs::create_directories(dir);
   const fs::path file = dir / name;
   std::ofstream(file) << text;

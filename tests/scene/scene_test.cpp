@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include "../scratch_dir.hpp"
 
 #include "crushband/scene/scene.hpp"
 
@@ -12,7 +13,7 @@ namespace fs = std::filesystem;
 
 namespace {
 fs::path write(const std::string& text) {
-  const fs::path file = fs::temp_directory_path() / "crushband_scene_test" / "scene.toml";
+  const fs::path file = crushband::testing::scratch_dir() / "scene.toml";
   fs::create_directories(file.parent_path());
   std::ofstream(file) << text;
   return file;

@@ -1,10 +1,11 @@
-// cases/paper.toml, the paper's figures in one place: the shipped file loads with the values of
+// cases/paper/figures.toml, the paper's figures in one place: the shipped file loads with the values of
 // the paper's §4, and a damaged copy (a typo, a missing key, a bad value, a short array) is an
 // input error that names the file and the key.
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
+#include "../scratch_dir.hpp"
 #include <sstream>
 
 #include "crushband/scene/input.hpp"
@@ -15,7 +16,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const fs::path shipped = fs::path(CRUSHBAND_SOURCE_DIR) / "cases" / "paper.toml";
+const fs::path shipped = verification::paper_figures_file(fs::path(CRUSHBAND_SOURCE_DIR) / "cases");
 
 std::string shipped_text() {
   std::ifstream in(shipped);
@@ -30,7 +31,7 @@ std::string error_with(const std::string& from, const std::string& to) {
   const auto at = text.find(from);
   EXPECT_NE(at, std::string::npos) << from;
   text.replace(at, from.size(), to);
-  const fs::path file = fs::temp_directory_path() / ("crushband_paper_test_" + std::to_string(::getpid()) + ".toml");
+  const fs::path file = crushband::testing::scratch_dir() / "paper.toml";
   std::ofstream(file) << text;
   std::string what;
   try {

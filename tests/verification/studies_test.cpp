@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include "../scratch_dir.hpp"
 #include <map>
 #include <numbers>
 #include <sstream>
@@ -57,7 +58,7 @@ TEST(Studies, BandPatternNamesTheModeAndAngleOfKnownMaps) {
 }
 
 TEST(Studies, FirstBandStrainIsTheFirstRowReachingTheCrushedFraction) {
-  const fs::path file = fs::temp_directory_path() / "crushband_studies_test" / "curve.csv";
+  const fs::path file = crushband::testing::scratch_dir() / "curve.csv";
   fs::create_directories(file.parent_path());
   {
     io::CsvWriter w(file, {"axial_strain", "crushed_fraction"});
@@ -72,7 +73,7 @@ TEST(Studies, FirstBandStrainIsTheFirstRowReachingTheCrushedFraction) {
 TEST(Studies, RunsAreReusedWhileTheirSceneIsUnchanged) {
   SuiteOptions o;
   o.cases = fs::path(CRUSHBAND_SOURCE_DIR) / "cases";
-  o.runs = fs::temp_directory_path() / "crushband_studies_test" / "runs";
+  o.runs = crushband::testing::scratch_dir() / "runs";
   o.figures = false;
   fs::remove_all(o.runs);
   const StudyCase c{"short", "bentheim_notched.toml", {"sph.delta=1.0e-3", "sph.output_interval=2.5e-4",
@@ -103,7 +104,7 @@ TEST(Studies, RunsAreReusedWhileTheirSceneIsUnchanged) {
 TEST(Studies, AnUnfinishedFemRunIsResumedNotReused) {
   SuiteOptions o;
   o.cases = fs::path(CRUSHBAND_SOURCE_DIR) / "cases";
-  o.runs = fs::temp_directory_path() / "crushband_studies_test" / "fem_runs";
+  o.runs = crushband::testing::scratch_dir() / "fem_runs";
   o.figures = false;
   fs::remove_all(o.runs);
   const StudyCase c{"short_fem", "bentheim_notched.toml", {"fem.element_size=2.0e-3", "loading.final_strain=1.0e-3"},
@@ -159,7 +160,7 @@ TestField field_named(const std::string& name) {
 //    disordered set and the free surface grow as 1/Δ (order −1 ± 0.1 at the finest pair).
 TEST(Studies, AnalyticSuitesWriteTheirTablesAndUnknownSuitesAreInputErrors) {
   SuiteOptions o;
-  o.out = fs::temp_directory_path() / "crushband_studies_test" / "verify";
+  o.out = crushband::testing::scratch_dir() / "verify";
   o.figures = false;
   const SuiteReport r = run_suite("laplacian", o);
   EXPECT_FALSE(r.lines.empty());

@@ -1,6 +1,6 @@
 // The studies that run the solvers: SPH against FEM, the paper's resolution and length-scale
 // studies of Bentheim, the open readings of the model, and the speed–accuracy trade-off. The
-// paper's figures come from cases/paper.toml (load_paper), by group name.
+// paper's figures come from cases/paper/figures.toml (load_paper), by group name.
 #include <cmath>
 #include <map>
 
@@ -35,7 +35,7 @@ double neck_band_width_mm(const PaperFigures& paper) {
   const auto& r = paper.bentheim_resolution;
   for (std::size_t k = 0; k < r.delta_mm.size(); ++k)
     if (r.delta_mm[k] == 0.5) return r.band_width_mm[k];
-  throw scene::InputError("paper.toml: [bentheim.resolution] has no delta_mm = 0.5, the shipped scene's spacing");
+  throw scene::InputError("paper/figures.toml: [bentheim.resolution] has no delta_mm = 0.5, the shipped scene's spacing");
 }
 
 std::string widths_text(const CaseResult& r) {
@@ -80,7 +80,7 @@ SuiteReport compare_suite(const SuiteOptions& o) {
                     " %; RMS distance over " + number(100.0 * c.common_from, 3) + "-" + number(100.0 * c.common_to, 3) +
                     " %: " + number(c.rms_distance * 1e-6, 3) + " MPa");
   r.lines.push_back("band FWHM at x = -6/0/+6 mm: SPH " + widths_text(sph) + " mm, FEM " + widths_text(fem) +
-                    " mm (paper " + number(neck_band_width_mm(load_paper(o.cases / "paper.toml")), 3) + " mm)");
+                    " mm (paper " + number(neck_band_width_mm(load_paper(paper_figures_file(o.cases))), 3) + " mm)");
   r.files = {dir / "compare.csv"};
   if (o.figures) {
     plot_curves(dir / "compare.png", sph.dir / "curve.csv", "SPH", fem.dir / "curve.csv", "FEM");
@@ -138,7 +138,7 @@ SuiteReport bentheim_study(const SuiteOptions& o, const std::string& name, const
 }  // namespace
 
 SuiteReport resolution_suite(const SuiteOptions& o) {
-  const auto paper = load_paper(o.cases / "paper.toml").bentheim_resolution;  // h = 0.75 mm fixed, integral damage
+  const auto paper = load_paper(paper_figures_file(o.cases)).bentheim_resolution;  // h = 0.75 mm fixed, integral damage
   std::vector<StudyRow> rows;
   for (std::size_t k = 0; k < paper.delta_mm.size(); ++k) {
     const double delta = paper.delta_mm[k], kh = paper.k_h[k];
@@ -151,7 +151,7 @@ SuiteReport resolution_suite(const SuiteOptions& o) {
 }
 
 SuiteReport length_scale_suite(const SuiteOptions& o) {
-  const auto paper = load_paper(o.cases / "paper.toml").bentheim_length_scale;  // gradient damage, h = 0.75 mm, Δ = 0.5 mm
+  const auto paper = load_paper(paper_figures_file(o.cases)).bentheim_length_scale;  // gradient damage, h = 0.75 mm, Δ = 0.5 mm
   std::vector<StudyRow> rows;
   for (std::size_t k = 0; k < paper.l_over_delta.size(); ++k) {
     const double ratio = paper.l_over_delta[k];
@@ -188,12 +188,12 @@ SuiteReport readings_suite(const SuiteOptions& o) {
     if (m.driver == shipped.driver && m.strain_reference == shipped.strain_reference && m.stress_form == shipped.stress_form)
       shipped_reading = candidate.name;
   }
-  const PaperFigures figures = load_paper(o.cases / "paper.toml");
+  const PaperFigures figures = load_paper(paper_figures_file(o.cases));
   const auto& paper_mode = figures.tuffeau_modes.mode;
   const auto& confining = figures.tuffeau_modes.confining_MPa;
   const std::vector<std::string> scenes = {"1p0", "1p5", "2p5", "3p25", "4p0", "5p0", "6p0"};  // as confining
   if (confining.size() != scenes.size())
-    throw scene::InputError((o.cases / "paper.toml").string() + ": [tuffeau.modes] must list the " +
+    throw scene::InputError(paper_figures_file(o.cases).string() + ": [tuffeau.modes] must list the " +
                             std::to_string(scenes.size()) + " shipped Tuffeau confinements");
   const std::map<std::string, double> paper_first_band = {{"2p5", 1e-2 * figures.tuffeau_bands_2p5.first_band_pct},
                                                           {"4p0", 1e-2 * figures.tuffeau_bands_4p0.first_band_pct}};

@@ -1,5 +1,5 @@
 #pragma once
-// The paper's figures that the suites compare with, read from cases/paper.toml: the one place in
+// The paper's figures that the suites compare with, read from cases/paper/figures.toml: the one place in
 // the project that holds them (each group with the paper's section and figure).
 #include <filesystem>
 #include <string>
@@ -54,5 +54,9 @@ struct PaperFigures {
 // unknown key is an error, so a typo cannot drop a figure. Errors are scene::InputError naming
 // the file and the key.
 PaperFigures load_paper(const std::filesystem::path& file);
+// The shipped file in a cases folder: CASES/paper/figures.toml.
+inline std::filesystem::path paper_figures_file(const std::filesystem::path& cases) {
+  return cases / "paper" / "figures.toml";
+}
 
 }  // namespace crushband::verification
