@@ -147,7 +147,8 @@ int run_fem_run(const FemRunCommand& c, const Build& build) {
             << "peak q_d = " << r.peak_differential_stress * 1e-6 << " MPa at gamma_a = " << 100.0 * r.strain_at_peak
             << " %\n"
             << "wrote " << out.string() << "/{curve.csv, solution.pvd, solution_*.vtu, final_cells.csv, checkpoint"
-            << (figures ? ", force_strain.png, final_state.png, each with its .pdf and .gp" : "") << "}\n";
+            << (figures ? ", force_strain.png, final_state.png, each with its .pdf and .gp" : "") << "}\n"
+            << r.phase_table;
   if (r.interrupted) {
     std::cout << "continue with: crushband fem --resume " << out.string() << "\n";
     return io::exit_code_of_signal(r.signal_number);

@@ -5,6 +5,7 @@
 
 #include <deal.II/base/multithread_info.h>
 #include <deal.II/base/quadrature_lib.h>
+#include <deal.II/base/timer.h>
 #include <deal.II/base/work_stream.h>
 #include <deal.II/dofs/dof_handler.h>
 #include <deal.II/dofs/dof_renumbering.h>
@@ -22,7 +23,6 @@
 #include <deal.II/lac/precondition.h>
 #include <deal.II/lac/solver_cg.h>
 #include <deal.II/lac/solver_control.h>
-#include <deal.II/lac/sparse_direct.h>
 #include <deal.II/lac/sparse_matrix.h>
 #include <deal.II/lac/vector.h>
 #include <deal.II/numerics/data_out.h>
@@ -32,7 +32,9 @@
 #include <boost/archive/binary_oarchive.hpp>
 #include <boost/serialization/array_wrapper.hpp>
 #include <boost/serialization/vector.hpp>
+#include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -41,6 +43,7 @@
 #include "crushband/material/damage.hpp"
 #include "crushband/material/material_point.hpp"
 #include "crushband/scene/input.hpp"
+#include "tangent_factorisation.hpp"
 
 // A quadrature point's history for the checkpoint: every member, bit for bit (binary archive).
 namespace boost::serialization {
@@ -84,6 +87,14 @@ bool in_notch(const scene::Geometry& g, const Point<2>& c) {
 }  // namespace
 
 struct GradientDamageSolver::Impl {
+  // Wall time by phase, from the solver's construction on (docs/outputs.md); the material update
+  // runs inside the assembly threads, so it is summed there instead (material_seconds).
+  mutable std::ostringstream timer_text;
+  mutable TimerOutput timer{timer_text, TimerOutput::never, TimerOutput::cpu_and_wall_times_grouped};
+  const std::chrono::steady_clock::time_point started = std::chrono::steady_clock::now();
+  double material_seconds = 0.0;
+  unsigned long material_updates = 0;
+
   scene::Scene scene;
   const scene::FemSettings& settings;
   // What the path control needs assembled besides the tangent: the unconstrained tangent (both
@@ -108,6 +119,7 @@ struct GradientDamageSolver::Impl {
   AffineConstraints<double> hanging, increment_constraints;
   SparsityPattern sparsity;
   SparseMatrix<double> tangent;
+  TangentFactorisation factorisation;  // of `tangent`, its symbolic analysis kept for the run
   // The tangent without constraints, for the derivatives of the platen reaction that the
   // dissipation control needs, and the indicator of the top platen's u_y dofs.
   SparsityPattern full_sparsity;
@@ -159,6 +171,7 @@ struct GradientDamageSolver::Impl {
     // Same default length as the SPH run: h = k_h Δ of [sph], or 1.5 × the element size.
     const double spacing = s.sph ? s.sph->spacing : settings.element_size;
     l2 = scene::gradient_length_squared(s.model.damage, spacing, s.sph ? s.sph->kh * spacing : 1.5 * spacing);
+    TimerOutput::Scope phase(timer, "setup");
     make_mesh();
     setup_system();
   }
@@ -413,12 +426,14 @@ struct GradientDamageSolver::Impl {
     bool failed = false;
     material::UpdateStatus status = material::UpdateStatus::ok;
     Point<2> where;
+    double material_seconds = 0.0;  // of the cell's point updates
     explicit Copy(unsigned n) : matrix(n, n), rhs(n), dissipation_gradient(n), indices(n) {}
   };
 
   // Residual R = [∫ sym∇v : (σ − σ_c·1); ∫ w (ε̄ − ε_eq) + l² ∇w·∇ε̄] and its tangent; the
   // residual without constraints is kept for the reactions.
   bool assemble(std::string& failure) {
+    TimerOutput::Scope phase(timer, "assembly");
     tangent = 0.0;
     if (path_controlled) full_tangent = 0.0;
     residual = 0.0;
@@ -433,6 +448,7 @@ struct GradientDamageSolver::Impl {
       c.rhs = 0.0;
       if (dissipation_controlled) c.dissipation_gradient = 0.0;
       c.failed = false;
+      c.material_seconds = 0.0;
       s.values[displacement].get_function_symmetric_gradients(solution, s.strains);
       if (gradient) {
         s.values[nonlocal].get_function_values(solution, s.nonlocal_values);
@@ -442,7 +458,9 @@ struct GradientDamageSolver::Impl {
       for (unsigned q = 0; q < quadrature.size(); ++q) {
         const std::size_t point = cell->active_cell_index() * quadrature.size() + q;
         const Tensor2 strain = embed(s.strains[q]);
+        const auto update_start = std::chrono::steady_clock::now();
         const PointResult r = evaluate_point(point, strain, gradient ? s.nonlocal_values[q] : 0.0);
+        c.material_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - update_start).count();
         if (r.update.status != material::UpdateStatus::ok) {
           c.failed = true;
           c.status = r.update.status;
@@ -492,6 +510,8 @@ struct GradientDamageSolver::Impl {
       }
     };
     auto copier = [&](const Copy& c) {
+      material_seconds += c.material_seconds;
+      material_updates += quadrature.size();
       if (c.failed) {
         if (!failed)
           failure = std::string(c.status == material::UpdateStatus::invalid_input ? "non-finite strain"
@@ -525,6 +545,7 @@ struct GradientDamageSolver::Impl {
   // the first iterate is not a strain concentrated in the top row of cells; then the platen
   // values are set exactly.
   void apply_platen_displacement(double uy) {
+    TimerOutput::Scope phase(timer, "constraints");
     const double increment = uy - committed_top_displacement, H = scene.geometry.height;
     for (types::global_dof_index i = 0; i < solution.size(); ++i)
       if (is_uy_dof[i]) solution(i) = committed_solution(i) + increment * support_y[i] / H;
@@ -570,11 +591,9 @@ struct GradientDamageSolver::Impl {
         return report;
       }
       if (it == settings.max_iterations) break;
-      SparseDirectUMFPACK direct;
-      if (!factorise(direct, report)) return report;
+      if (!factorise(report)) return report;
       Vector<double> increment(residual);
-      direct.solve(increment);
-      increment_constraints.distribute(increment);
+      solve_increment(increment);
       solution += increment;
     }
     report.failure = "no convergence in " + std::to_string(settings.max_iterations) + " iterations";
@@ -582,14 +601,25 @@ struct GradientDamageSolver::Impl {
   }
 
   // UMFPACK of the constrained tangent; a singular one ends the Newton loop with its diagnostic.
-  bool factorise(SparseDirectUMFPACK& direct, NewtonReport& report) const {
+  bool factorise(NewtonReport& report) {
+    TimerOutput::Scope phase(timer, "factorisation");
     try {
-      direct.initialize(tangent);
+      factorisation.factorise(tangent);
     } catch (const std::exception& e) {
       report.failure = std::string("singular tangent (UMFPACK): ") + e.what();
       return false;
     }
     return true;
+  }
+
+  // x = K⁻¹x with the last factorisation, then the constrained dofs of the increment set.
+  void solve_increment(Vector<double>& x) {
+    {
+      TimerOutput::Scope phase(timer, "solve");
+      factorisation.solve(x);
+    }
+    TimerOutput::Scope phase(timer, "constraints");
+    increment_constraints.distribute(x);
   }
 
   // Energy dissipated from the committed state to the iterate (Verhoosel, Remmers & Gutiérrez
@@ -658,17 +688,14 @@ struct GradientDamageSolver::Impl {
         return report;
       }
       if (it == settings.max_iterations) break;
-      SparseDirectUMFPACK direct;
-      if (!factorise(direct, report)) return report;
+      if (!factorise(report)) return report;
       full_tangent.vmult(k, top_indicator);  // ∂R/∂λ
       x1 = residual;
-      direct.solve(x1);
-      increment_constraints.distribute(x1);
+      solve_increment(x1);
       x2 = k;
       x2 *= -1.0;
       increment_constraints.set_zero(x2);
-      direct.solve(x2);
-      increment_constraints.distribute(x2);
+      solve_increment(x2);
       double ga_x1, ga_x2, g_lambda;
       if (dissipation) {
         full_tangent.Tvmult(h, top_indicator);  // ∂F/∂a
@@ -925,6 +952,44 @@ std::vector<double> GradientDamageSolver::nodal_field(const std::string& name) c
       return {v.begin(), v.end()};
     }
   throw std::invalid_argument("no output field '" + name + "'");
+}
+
+namespace {
+// The phases in the order of a Newton iteration, then the caller's; TimerOutput keeps them by name.
+const std::vector<std::string> phase_order = {"setup", "assembly", "factorisation", "solve", "constraints", "output",
+                                              "figures"};
+}  // namespace
+
+std::vector<PhaseTime> GradientDamageSolver::phase_times() const {
+  const Impl& m = *impl_;
+  const auto seconds = m.timer.get_summary_data(TimerOutput::total_wall_time);
+  const auto calls = m.timer.get_summary_data(TimerOutput::n_calls);
+  std::vector<PhaseTime> out;
+  double timed = 0.0;
+  for (const std::string& name : phase_order)
+    if (const auto it = seconds.find(name); it != seconds.end()) {
+      out.push_back({name, static_cast<unsigned long>(calls.at(name)), it->second});
+      timed += it->second;
+    }
+  out.push_back({"material update (in assembly)", m.material_updates, m.material_seconds});
+  const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - m.started).count();
+  out.push_back({"other", 0, std::max(0.0, total - timed)});
+  return out;
+}
+
+std::string GradientDamageSolver::phase_table() const {
+  const Impl& m = *impl_;
+  m.timer_text.str("");
+  m.timer.print_summary();
+  char line[160];
+  std::snprintf(line, sizeof line, "of assembly: material update %.3g s in %lu point updates (summed over threads)\n",
+                m.material_seconds, m.material_updates);
+  return m.timer_text.str() + line;
+}
+
+void GradientDamageSolver::timed(const std::string& phase, const std::function<void()>& work) const {
+  TimerOutput::Scope scope(impl_->timer, phase);
+  work();
 }
 
 std::size_t GradientDamageSolver::dofs() const { return impl_->dof_handler.n_dofs(); }

@@ -151,12 +151,12 @@ const std::vector<std::string> curve_columns = {
     "bottom_force", "face_force",  "max_damage",  "newton_iterations", "load_step"};
 
 void write_final_outputs(const scene::Scene& scene, const GradientDamageSolver& solver, const RunOptions& o) {
-  {
+  solver.timed("output", [&] {
     io::CsvWriter cells(o.out / "final_cells.csv", {"x", "y", "width", "height", "eps_acc_p", "damage", "pc", "kappa"});
     for (const CellSample& c : solver.cell_samples())
       cells.row({c.x, c.y, c.width, c.height, c.accumulated_plastic_strain, c.damage, c.pc, c.kappa});
-  }
-  if (o.figures) write_figures(o.out, scene, solver.measures().axial_strain);
+  });
+  if (o.figures) solver.timed("figures", [&] { write_figures(o.out, scene, solver.measures().axial_strain); });
 }
 
 RunSummary summary_of(const GradientDamageSolver& solver, const RunProgress& p, const LoadPathResult& path) {
@@ -171,6 +171,8 @@ RunSummary summary_of(const GradientDamageSolver& solver, const RunProgress& p, 
   summary.strain_at_peak = p.strain_at_peak;
   summary.final_strain = p.path.strain;
   summary.wall_seconds = p.wall_seconds;
+  summary.phases = solver.phase_times();
+  summary.phase_table = solver.phase_table();
   return summary;
 }
 
@@ -205,16 +207,20 @@ RunSummary run_in_folder(const scene::Scene& scene, const RunOptions& o) {
   // A resumed curve drops the rows written after its checkpoint.
   io::CsvWriter curve = o.resume ? io::CsvWriter(o.out / "curve.csv", curve_columns, double(p.path.steps))
                                  : io::CsvWriter(o.out / "curve.csv", curve_columns);
-  auto record = [&](int iterations, double load_step) { record_curve_row(curve, solver, p, iterations, load_step); };
+  auto record = [&](int iterations, double load_step) {
+    solver.timed("output", [&] { record_curve_row(curve, solver, p, iterations, load_step); });
+  };
   auto snapshot = [&](double strain) {
-    const std::string name = "solution_" + std::to_string(p.outputs.size()) + ".vtu";
-    solver.write_vtu(o.out / name);
-    p.outputs.emplace_back(strain, name);
-    write_pvd(o.out / "solution.pvd", p.outputs);
+    solver.timed("output", [&] {
+      const std::string name = "solution_" + std::to_string(p.outputs.size()) + ".vtu";
+      solver.write_vtu(o.out / name);
+      p.outputs.emplace_back(strain, name);
+      write_pvd(o.out / "solution.pvd", p.outputs);
+    });
   };
   auto checkpoint = [&] {
     p.wall_seconds = earlier_seconds + std::chrono::duration<double>(clock::now() - start).count();
-    write_checkpoint(checkpoint_file, scene, solver, p);
+    solver.timed("output", [&] { write_checkpoint(checkpoint_file, scene, solver, p); });
   };
   if (o.resume) write_pvd(o.out / "solution.pvd", p.outputs);  // the entries up to the checkpoint
   else record(0, 0.0), snapshot(0.0);
@@ -252,6 +258,7 @@ RunSummary run_in_folder(const scene::Scene& scene, const RunOptions& o) {
 
 io::RunRecord record_of(io::RunRecord r, const RunSummary& s) {
   r.steps = s.steps, r.size = long(s.dofs);
+  for (const PhaseTime& phase : s.phases) r.phase_seconds.emplace_back(phase.name, phase.seconds);
   r.final_strain = s.final_strain;
   r.peak_differential_stress = s.peak_differential_stress, r.strain_at_peak = s.strain_at_peak;
   return r;

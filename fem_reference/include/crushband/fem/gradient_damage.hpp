@@ -41,6 +41,13 @@ struct NewtonReport {
   std::string failure;            // why it did not converge
 };
 
+// Wall time of one phase of a run (deal.II's TimerOutput).
+struct PhaseTime {
+  std::string name;
+  unsigned long calls = 0;
+  double seconds = 0.0;
+};
+
 // Hooks for verification problems the scene format does not describe.
 struct Customisation {
   std::function<double(double x, double y)> stiffness_scale;  // E(x) = scale·E
@@ -92,6 +99,13 @@ class GradientDamageSolver {
   double height() const;
   // Σ dt of the committed steps [s], the clock of the viscous damage regularisation.
   double time() const;
+  // Wall time since construction by phase: setup, assembly, factorisation (UMFPACK's numeric LU),
+  // solve (its back-substitution), constraints, the caller's phases given to timed() (output,
+  // figures); then the material update, the part of assembly in the quadrature-point updates
+  // (summed over the assembly threads), and "other", the time outside all phases.
+  std::vector<PhaseTime> phase_times() const;
+  std::string phase_table() const;  // TimerOutput's summary table and the material update's line
+  void timed(const std::string& phase, const std::function<void()>& work) const;
   // The VTU carries the physical time (VTK's TIME field data) and the units of u and the stresses.
   void write_vtu(const std::filesystem::path& file) const;
 
@@ -156,6 +170,8 @@ struct RunSummary {
   bool interrupted = false;
   int signal_number = 0;
   std::string diagnostic;
+  std::vector<PhaseTime> phases;  // of this invocation (a resumed run counts from its resume)
+  std::string phase_table;
 };
 
 // Load steps of [fem] initial_step, halved on a Newton failure down to min_step (then the run

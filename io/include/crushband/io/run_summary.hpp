@@ -6,6 +6,8 @@
 #include <exception>
 #include <filesystem>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "crushband/io/run_folder.hpp"
 
@@ -27,6 +29,8 @@ struct RunRecord {
   double strain_at_peak = 0.0;                          // γ_a
   double max_ekin_over_wext = 0.0;                      // largest E_kin/W_ext at an output
   long size = 0;                                        // particles (SPH) or dofs (FEM)
+  // FEM: wall time by phase of the last invocation, in the run's order; absent when empty.
+  std::vector<std::pair<std::string, double>> phase_seconds;
 };
 
 void write_run_record(const std::filesystem::path& file, const RunRecord& record);
