@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <map>
 
 #include "crushband/fem/checkpoint.hpp"
 #include "crushband/fem/gradient_damage.hpp"
@@ -112,6 +113,31 @@ TEST(Fem, NewtonConvergesQuadraticallyInAPlasticStep) {
     }
   EXPECT_GE(checked, 1);
   EXPECT_GT(solver.measures().differential_stress, 0.0);
+}
+
+// The phase timer counts what the Newton loop does, exactly: per load step one assembly per
+// iteration and one more for the first residual, one factorisation and back-substitution per
+// iteration (convergence is tested before them), 9 point updates (QGauss(3)) per cell and assembly.
+TEST(Fem, PhaseTimerCountsOneFactorisationPerNewtonIteration) {
+  GradientDamageSolver solver(notched_cam_clay());
+  const long steps = 6;
+  long iterations = 0;
+  for (long k = 1; k <= steps; ++k) {
+    const fem::NewtonReport r = solver.solve(-0.001 * 38.1e-3 * double(k), 1.0);
+    ASSERT_TRUE(r.converged) << "step " << k << ": " << r.failure;
+    iterations += r.iterations;
+    solver.commit();
+  }
+  std::map<std::string, fem::PhaseTime> phase;
+  for (const fem::PhaseTime& p : solver.phase_times()) phase[p.name] = p;
+  std::printf("%ld steps, %ld iterations\n%s", steps, iterations, solver.phase_table().c_str());
+  EXPECT_EQ(phase["setup"].calls, 1u);
+  const auto assemblies = static_cast<unsigned long>(iterations + steps);
+  EXPECT_EQ(phase["assembly"].calls, assemblies);
+  EXPECT_EQ(phase["factorisation"].calls, static_cast<unsigned long>(iterations));
+  EXPECT_EQ(phase["solve"].calls, static_cast<unsigned long>(iterations));
+  EXPECT_EQ(phase["material update (in assembly)"].calls, assemblies * solver.cells() * 9);
+  EXPECT_GT(phase["factorisation"].seconds, 0.0);
 }
 
 // The reaction equals (1/H)∫(σ_yy − σ_c)dΩ + σ_c W to Newton tolerance in a plastic, non-uniform
