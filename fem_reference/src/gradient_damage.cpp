@@ -87,8 +87,8 @@ bool in_notch(const scene::Geometry& g, const Point<2>& c) {
 }  // namespace
 
 struct GradientDamageSolver::Impl {
-  // Wall time by phase, from the solver's construction on (docs/outputs.md); the material update
-  // runs inside the assembly threads, so it is summed there instead (material_seconds).
+  // CPU and wall time by phase, from the solver's construction on (docs/outputs.md); the material
+  // update runs inside the assembly threads, so it is summed there instead (material_seconds).
   mutable std::ostringstream timer_text;
   mutable TimerOutput timer{timer_text, TimerOutput::never, TimerOutput::cpu_and_wall_times_grouped};
   const std::chrono::steady_clock::time_point started = std::chrono::steady_clock::now();
