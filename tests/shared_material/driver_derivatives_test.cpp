@@ -18,18 +18,10 @@ struct DriverCase {
   bool damage_grows;
 };
 
-ModelOptions driven_by(DamageDriver driver, StressForm form) {
-  ModelOptions o;
-  o.driver = driver;
-  o.stress_form = form;
-  return o;
-}
-
 // Relative error of the analytic derivatives against central differences at ε = pre + step and
 // ε̄ above κ_n (damage grows) or below it (damage held).
 void check_driver_derivatives(const Parameters& p, const DriverCase& c) {
-  State s = initial_state(p, c.confining);
-  for (int i = 1; i <= 20; ++i) s = local_step(p, c.options, s, c.pre * i / 20.0).state;
+  const State s = preloaded(p, c.options, c.confining, c.pre);
   Tensor2 strain = c.pre + diag(2e-5, -6e-5, 0.0);
   strain(0, 1) = strain(1, 0) = 1e-5;
   const double nonlocal = c.damage_grows ? 1.02 * s.kappa + 1e-6 : 0.5 * s.kappa;
@@ -72,17 +64,17 @@ TEST(DriverDerivatives, ImplicitPlasticDriverDerivativesMatchCentralDifferences)
   p.theta = 0.2;  // a damaging step stays plastic under the secant form
   const Tensor2 cap = diag(0.003, -0.009, 0.0), dry = diag(0.003, -0.008, 0.0);
   const std::vector<DriverCase> cases{
-      {"cap, damage grows (secant)", driven_by(DamageDriver::plastic, StressForm::secant), -4e6, cap, true},
-      {"cap, damage held (secant)", driven_by(DamageDriver::plastic, StressForm::secant), -4e6, cap, false},
-      {"cap, damage grows (incremental)", driven_by(DamageDriver::plastic, StressForm::incremental), -4e6, cap, true},
-      {"dry side, damage grows (secant)", driven_by(DamageDriver::plastic, StressForm::secant), -1e6, dry, true},
+      {"cap, damage grows (secant)", options_with(DamageDriver::plastic, StressForm::secant), -4e6, cap, true},
+      {"cap, damage held (secant)", options_with(DamageDriver::plastic, StressForm::secant), -4e6, cap, false},
+      {"cap, damage grows (incremental)", options_with(DamageDriver::plastic, StressForm::incremental), -4e6, cap, true},
+      {"dry side, damage grows (secant)", options_with(DamageDriver::plastic, StressForm::secant), -1e6, dry, true},
   };
   for (const DriverCase& c : cases) check_driver_derivatives(p, c);
 }
 
 TEST(DriverDerivatives, TotalDriverReadsTheStrainOnEitherSideOfTheUpdate) {
   const Parameters p = preset_or_die("tuffeau");
-  const ModelOptions o = driven_by(DamageDriver::total, StressForm::secant);
+  const ModelOptions o = options_with(DamageDriver::total, StressForm::secant);
   const State s = initial_state(p, -4e6);
   const Tensor2 strain = diag(0.001, -0.004, 0.0);
   const Update u = update(p, o, s, strain, 0.0, true);

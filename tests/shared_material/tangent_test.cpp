@@ -21,23 +21,9 @@ struct Case {
   bool expect_damage_growth;
 };
 
-ModelOptions with(DamageDriver driver, StressForm form = StressForm::secant) {
-  ModelOptions o;
-  o.driver = driver;
-  o.stress_form = form;
-  return o;
-}
-
-// Returns the state after `pre` and checks the tested step's flags.
-State prepare(const Parameters& p, const Case& c) {
-  State s = initial_state(p, c.confining);
-  for (int i = 1; i <= 20; ++i) s = local_step(p, c.options, s, c.pre * i / 20.0).state;
-  return s;
-}
-
 // Relative error (Frobenius) of the analytic tangent against central differences.
 double tangent_error(const Parameters& p, const Case& c, double& nonlocal_error) {
-  const State s = prepare(p, c);
+  const State s = preloaded(p, c.options, c.confining, c.pre);
   const Tensor2 e = c.pre + c.step;
   const double eq = c.options.damage ? local_equivalent_strain(p, c.options, s, e) : 0.0;
   const Update u = update(p, c.options, s, e, eq, true);
@@ -69,18 +55,18 @@ TEST(Tangent, MatchesCentralDifferences) {
   // Deviatoric (I1 fixed, J2 up) so that ε_eq grows under every strain reference.
   Tensor2 skew_step = diag(2e-5, -2e-5, 0.0);
   skew_step(0, 1) = skew_step(1, 0) = 1e-5;
-  ModelOptions total_initial = with(DamageDriver::total);
+  ModelOptions total_initial = options_with(DamageDriver::total);
   total_initial.strain_reference = StrainReference::initial;
   const std::vector<Case> cases{
       {"elastic", "bentheim", -1, mcc_only(), -250e6, diag(1e-4, -3e-4, 0), skew_step, false, false},
       {"plastic cap (MCC)", "tuffeau", -1, mcc_only(), -6e6, shear_pre, skew_step, true, false},
       {"plastic dry side (MCC)", "tuffeau", -1, mcc_only(), -1e6, diag(0.003, -0.008, 0), skew_step, true, false},
-      {"plastic + damage (total)", "tuffeau", 0.2, with(DamageDriver::total), -4e6, crushing_pre, skew_step, true, true},
-      {"plastic + damage (plastic)", "tuffeau", 0.2, with(DamageDriver::plastic), -4e6, crushing_pre, skew_step, true,
+      {"plastic + damage (total)", "tuffeau", 0.2, options_with(DamageDriver::total), -4e6, crushing_pre, skew_step, true, true},
+      {"plastic + damage (plastic)", "tuffeau", 0.2, options_with(DamageDriver::plastic), -4e6, crushing_pre, skew_step, true,
        true},
       {"damaging elastic (total, initial)", "tuffeau", -1, total_initial, -4e6, diag(0.001, -0.003, 0.0), skew_step,
        false, true},
-      {"plastic + damage (incremental)", "tuffeau", -1, with(DamageDriver::total, StressForm::incremental), -4e6,
+      {"plastic + damage (incremental)", "tuffeau", -1, options_with(DamageDriver::total, StressForm::incremental), -4e6,
        diag(0.002, -0.006, 0.0), skew_step, true, true},
   };
   for (const Case& c : cases) {

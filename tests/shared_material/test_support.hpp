@@ -21,4 +21,18 @@ inline Update local_step(const Parameters& p, const ModelOptions& o, const State
   return update(p, o, s, e, o.damage ? local_equivalent_strain(p, o, s, e) : 0.0, tangent);
 }
 
+inline ModelOptions options_with(DamageDriver driver, StressForm form = StressForm::secant) {
+  ModelOptions o;
+  o.driver = driver;
+  o.stress_form = form;
+  return o;
+}
+
+// The state after the strain `pre`, reached in 20 local steps from the pre-stressed state at σ_c.
+inline State preloaded(const Parameters& p, const ModelOptions& o, double confining, const Tensor2& pre) {
+  State s = initial_state(p, confining);
+  for (int i = 1; i <= 20; ++i) s = local_step(p, o, s, pre * i / 20.0).state;
+  return s;
+}
+
 }  // namespace crushband::material::testing
