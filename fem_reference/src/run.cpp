@@ -159,8 +159,13 @@ void write_final_outputs(const scene::Scene& scene, const GradientDamageSolver& 
   if (o.figures) solver.timed("figures", [&] { write_figures(o.out, scene, solver.measures().axial_strain); });
 }
 
-RunSummary summary_of(const GradientDamageSolver& solver, const RunProgress& p, const LoadPathResult& path) {
+// How the run ended: interrupted by the signal (0: none), stopped short, or finished.
+RunSummary summary_of(const GradientDamageSolver& solver, const RunProgress& p, const LoadPathResult& path,
+                      int signal_number) {
   RunSummary summary;
+  summary.interrupted = signal_number != 0;
+  summary.signal_number = signal_number;
+  summary.stopped = !path.completed && !summary.interrupted;
   summary.dofs = solver.dofs();
   summary.cells = solver.cells();
   summary.steps = p.path.steps;
@@ -189,6 +194,12 @@ void record_curve_row(io::CsvWriter& curve, const GradientDamageSolver& solver, 
 }
 
 using clock = std::chrono::steady_clock;
+
+// On a terminal one line rewritten in place; a log gets no '\r' and the last line only.
+void show_progress(long steps, double strain, int iterations, double load_step) {
+  std::cerr << "\rFEM step " << steps << "  gamma_a " << 100.0 * strain << " %  Newton " << iterations << "  dgamma "
+            << load_step << "      " << std::flush;
+}
 
 // The run in its folder: the solver, its curve, VTU series and checkpoints, load step by load step.
 RunSummary run_in_folder(const scene::Scene& scene, const RunOptions& o) {
@@ -235,10 +246,7 @@ RunSummary run_in_folder(const scene::Scene& scene, const RunOptions& o) {
           p.next_output += output_interval;
           checkpoint();
         }
-        // On a terminal one line rewritten in place; a log gets no '\r' and the last line only.
-        if (!o.verbose && terminal)
-          std::cerr << "\rFEM step " << p.path.steps << "  gamma_a " << 100.0 * strain << " %  Newton " << r.iterations
-                    << "  dgamma " << d << "      " << std::flush;
+        if (!o.verbose && terminal) show_progress(p.path.steps, strain, r.iterations, d);
         return !interrupt->requested();
       },
       o.verbose);
@@ -249,11 +257,7 @@ RunSummary run_in_folder(const scene::Scene& scene, const RunOptions& o) {
   if (p.outputs.back().first != p.path.strain) snapshot(p.path.strain);
   checkpoint();
   write_final_outputs(scene, solver, o);
-  RunSummary summary = summary_of(solver, p, path);
-  summary.interrupted = signal_number != 0;
-  summary.signal_number = signal_number;
-  summary.stopped = !path.completed && !summary.interrupted;
-  return summary;
+  return summary_of(solver, p, path, signal_number);
 }
 
 io::RunRecord record_of(io::RunRecord r, const RunSummary& s) {
