@@ -6,6 +6,7 @@ add_library(shared_material
   src/cam_clay.cpp
   src/material_point.cpp
   src/damage_driver.cpp
+  src/energy.cpp
   src/bifurcation.cpp)
 add_library(crushband::shared_material ALIAS shared_material)
 crushband_package_library(shared_material)

@@ -23,7 +23,8 @@ crushband_test(shared_material_tests
   shared_material/extremes_test.cpp
   shared_material/objectivity_test.cpp
   shared_material/driver_test.cpp
-  shared_material/driver_derivatives_test.cpp)
+  shared_material/driver_derivatives_test.cpp
+  shared_material/energy_test.cpp)
 target_link_libraries(shared_material_tests PRIVATE shared_material Boost::headers)
 
 crushband_test(io_tests io/gnuplot_test.cpp)

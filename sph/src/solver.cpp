@@ -7,6 +7,7 @@
 #include "crushband/io/errors.hpp"
 #include "crushband/io/hdf5.hpp"
 #include "crushband/material/damage.hpp"
+#include "crushband/material/energy.hpp"
 #include "crushband/scene/input.hpp"
 #include "crushband/sph/nonlocal.hpp"
 
@@ -47,31 +48,6 @@ std::string where(long step, int i, const Eigen::Vector2d& x) {
   std::ostringstream s;
   s << "step " << step << ", particle " << i << " at (" << x.x() << ", " << x.y() << ") m: ";
   return s.str();
-}
-
-// εᵉ:Cᵉ:εᵉ with the intact moduli: K0 (tr εᵉ)² + 2μ0 ‖dev εᵉ‖²; Ψ = ½ f(d) times this.
-double elastic_norm(const material::Parameters& p, const Tensor2& e) {
-  const double trace = e.trace();
-  return material::bulk_modulus(p) * trace * trace +
-         2.0 * material::shear_modulus(p) * (e - trace / 3.0 * Tensor2::Identity()).squaredNorm();
-}
-
-// The energy bookkeeping of one material update, per unit volume (docs/model.md §3 "Energy").
-// With σ = f(d)Cᵉ:εᵉ = ∂Ψ/∂εᵉ, Ψ = ½f Q, Q = εᵉ:Cᵉ:εᵉ: ΔΨ = ½(f_n+1 − f_n)·½(Q_n + Q_n+1)
-// + ½(σ_n + σ_n+1):Δεᵉ + ¼(f_n − f_n+1)Cᵉ:Δεᵉ:Δεᵉ exactly. So the trapezoidal stress power
-// ½(σ_n + σ_n+1):Δε of the solver splits into ΔΨ, the damage dissipation ¼(f_n − f_n+1)(Q_n + Q_n+1)
-// (≥ 0: f never rises) and the plastic one, taken as σ_n+1:Δεᵖ = Δφ(p p_c + 2F) = Δφ p p_c ≥ 0 on
-// the yield surface; what is left is of second order in the step. With the shift, (σ − σ_c1):Δε
-// = Δ[Ψ − σ_c tr εᵉ] + D_d + D_p − σ_c tr Δεᵖ.
-struct StepEnergy {
-  double plastic = 0.0, damage = 0.0, confinement = 0.0;
-};
-StepEnergy step_energy(const material::Parameters& p, material::Degradation form, const material::State& n,
-                       const material::State& next, double sigma_c) {
-  const Tensor2 dplastic = next.plastic_strain - n.plastic_strain;
-  const double df = material::stiffness_factor(p, form, n.damage) - material::stiffness_factor(p, form, next.damage);
-  const double q = elastic_norm(p, n.elastic_strain) + elastic_norm(p, next.elastic_strain);
-  return {next.stress.cwiseProduct(dplastic).sum(), 0.25 * df * q, sigma_c * dplastic.trace()};
 }
 
 constexpr int state_size = 5 * 9 + 7;
@@ -242,7 +218,7 @@ void Solver::update_material() {
       continue;
     }
     internal_power_[i] = volume_[i] * (0.5 * (s.stress + u.state.stress) - confinement).cwiseProduct(dstrain).sum();
-    const StepEnergy e = step_energy(parameters_, options_.degradation, s, u.state, sigma_c);
+    const material::StepEnergy e = material::step_energy(parameters_, options_.degradation, s, u.state, sigma_c);
     plastic_dissipated_[i] = volume_[i] * e.plastic;
     damage_dissipated_[i] = volume_[i] * e.damage;
     confinement_plastic_[i] = volume_[i] * e.confinement;
@@ -386,11 +362,8 @@ Measures Solver::measures() const {
   return m;
 }
 
-// Ψ(εᵉ, d) − Ψ(εᵉ0, 0) − σ_c tr(εᵉ − εᵉ0): the elastic energy beyond the confinement.
 double Solver::stored_energy(const material::State& s) const {
-  const double f = material::stiffness_factor(parameters_, options_.degradation, s.damage);
-  return 0.5 * (f * elastic_norm(parameters_, s.elastic_strain) - elastic_norm(parameters_, s.initial_elastic_strain)) -
-         scene_.loading.confining * (s.elastic_strain - s.initial_elastic_strain).trace();
+  return material::stored_energy(parameters_, options_.degradation, s, scene_.loading.confining);
 }
 
 double Solver::gradient_checkerboard_factor() const {
