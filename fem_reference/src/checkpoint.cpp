@@ -22,7 +22,8 @@ void serialize(Archive& a, crushband::fem::LoadPathState& s, const unsigned /*ve
 }
 template <class Archive>
 void serialize(Archive& a, crushband::fem::RunProgress& p, const unsigned /*version*/) {
-  a & p.path & p.next_output & p.outputs & p.peak_differential_stress & p.strain_at_peak & p.wall_seconds;
+  a & p.path & p.next_output & p.outputs & p.peak_differential_stress & p.strain_at_peak & p.max_ekin_over_wext &
+      p.wall_seconds;
 }
 }  // namespace boost::serialization
 
@@ -30,7 +31,7 @@ namespace crushband::fem {
 
 namespace {
 
-const std::string magic = "crushband FEM checkpoint 1";
+const std::string magic = "crushband FEM checkpoint 2";
 
 std::uint32_t crc32_of(const std::string& bytes) {
   boost::crc_32_type crc;

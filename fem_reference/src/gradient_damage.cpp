@@ -41,6 +41,7 @@
 #include <stdexcept>
 
 #include "crushband/material/damage.hpp"
+#include "crushband/material/energy.hpp"
 #include "crushband/material/material_point.hpp"
 #include "crushband/scene/input.hpp"
 #include "tangent_factorisation.hpp"
@@ -101,6 +102,20 @@ struct GradientDamageSolver::Impl {
   // controls that make the platen displacement an unknown) and the dissipation's derivative.
   const bool path_controlled = settings.control != scene::PathControl::displacement;
   const bool dissipation_controlled = settings.control == scene::PathControl::dissipation;
+  // Implicit dynamics (docs/model.md §5): M ä + f_int(u) = 0 with the SPH run's mass and platen
+  // speed, integrated by generalized-α (Chung & Hulbert 1993) with the internal force at
+  // t_n+1−α_f taken as (1 − α_f) f_int(u_n+1) + α_f f_int(u_n), so the material is updated at
+  // t_n+1 only (the ε̄ equation has no inertia and holds at t_n+1).
+  struct GeneralizedAlpha {
+    double alpha_m, alpha_f, gamma, beta;
+    explicit GeneralizedAlpha(double rho_infinity)
+        : alpha_m((2.0 * rho_infinity - 1.0) / (rho_infinity + 1.0)),
+          alpha_f(rho_infinity / (rho_infinity + 1.0)),
+          gamma(0.5 - alpha_m + alpha_f),
+          beta(0.25 * (1.0 - alpha_m + alpha_f) * (1.0 - alpha_m + alpha_f)) {}
+  };
+  const bool dynamic = settings.dynamics == scene::FemDynamics::implicit;
+  const GeneralizedAlpha integrator{settings.spectral_radius};
   material::Parameters parameters;
   material::ModelOptions options;
   scene::NonlocalModel model;
@@ -147,6 +162,21 @@ struct GradientDamageSolver::Impl {
   double top_displacement = 0.0, committed_top_displacement = 0.0, dt = 0.0;
   double time = 0.0;  // Σ dt of the committed steps
 
+  // Dynamics: ρ0 × [sph] density_scale, the platen at platen_speed × [sph] speed_scale (the SPH
+  // run's values), the committed v_n and a_n, the iterate's a_n+1 and inertia, the consistent mass.
+  double density = 0.0, platen_velocity = 0.0;
+  double step_time = 0.0, dynamic_time = 0.0;  // Δt of the step, Σ Δt committed [s]
+  Vector<double> velocity, acceleration, iterate_acceleration, inertia_field;
+  SparseMatrix<double> mass_matrix;
+  std::vector<bool> is_platen_dof;  // displacement dofs the platens prescribe
+  std::vector<unsigned> u_shapes, nonlocal_shapes;  // the cell's shape functions of u and of ε̄
+  // Work and dissipation summed over the committed steps [J/m] (energy.hpp, docs/model.md §3).
+  struct EnergySums {
+    double external = 0.0, plastic = 0.0, damage = 0.0, confinement = 0.0;
+  } energy;
+  Vector<double> line_start;  // the iterate a line search starts from
+  std::array<Vector<double>, 4> bordered;  // the bordered Newton's k, h, x1, x2
+
   Impl(const scene::Scene& s, Customisation c)
       : scene(s),
         settings(fem_settings(s)),
@@ -171,6 +201,8 @@ struct GradientDamageSolver::Impl {
     // Same default length as the SPH run: h = k_h Δ of [sph], or 1.5 × the element size.
     const double spacing = s.sph ? s.sph->spacing : settings.element_size;
     l2 = scene::gradient_length_squared(s.model.damage, spacing, s.sph ? s.sph->kh * spacing : 1.5 * spacing);
+    density = parameters.rho0 * (s.sph ? s.sph->density_scale : 1.0);
+    platen_velocity = s.loading.platen_speed * (s.sph ? s.sph->speed_scale : 1.0);
     TimerOutput::Scope phase(timer, "setup");
     make_mesh();
     setup_system();
@@ -239,15 +271,19 @@ struct GradientDamageSolver::Impl {
     DoFTools::make_sparsity_pattern(dof_handler, dsp, increment_constraints, false);
     sparsity.copy_from(dsp);
     tangent.reinit(sparsity);
-    if (path_controlled) {
+    if (path_controlled || dynamic) {
       DynamicSparsityPattern full_dsp(dof_handler.n_dofs());
       DoFTools::make_sparsity_pattern(dof_handler, full_dsp);
       full_sparsity.copy_from(full_dsp);
-      full_tangent.reinit(full_sparsity);
     }
+    if (path_controlled) full_tangent.reinit(full_sparsity);
     for (auto* v : {&solution, &committed_solution, &residual, &full_residual, &committed_full_residual,
-                    &dissipation_gradient})
+                    &dissipation_gradient, &velocity, &acceleration, &iterate_acceleration, &inertia_field, &line_start})
       v->reinit(dof_handler.n_dofs());
+    for (auto& v : bordered) v.reinit(dof_handler.n_dofs());
+    for (unsigned i = 0; i < fe.n_dofs_per_cell(); ++i)
+      (fe.system_to_component_index(i).first < 2 ? u_shapes : nonlocal_shapes).push_back(i);
+    if (dynamic) assemble_mass_matrix();
 
     projection_dofs.reinit(triangulation);
     projection_dofs.distribute_dofs(projection_fe);
@@ -307,6 +343,9 @@ struct GradientDamageSolver::Impl {
     neck_below = uy_dof_near(0.5 * scene.geometry.height - gauge);
     top_indicator.reinit(dof_handler.n_dofs());
     for (types::global_dof_index i = 0; i < top_indicator.size(); ++i) top_indicator(i) = top_y_dof[i] ? 1.0 : 0.0;
+    is_platen_dof.assign(dof_handler.n_dofs(), false);
+    for (types::global_dof_index i = 0; i < is_platen_dof.size(); ++i)
+      is_platen_dof[i] = increment_constraints.is_constrained(i) && !hanging.is_constrained(i);
 
     // History: σ0 = σ_c·1 at every point, p_c0 from the scene's field (seeded, in point order).
     const std::size_t points = triangulation.n_active_cells() * quadrature.size();
@@ -328,6 +367,47 @@ struct GradientDamageSolver::Impl {
       }
     }
     iterate = history;
+  }
+
+  // M = ∫ ρ φ_i·φ_j over the u shapes, unconstrained: E_kin = ½ vᵀMv.
+  void assemble_mass_matrix() {
+    mass_matrix.reinit(full_sparsity);
+    FEValues<2> v(fe, quadrature, update_values | update_JxW_values);
+    FullMatrix<double> local(fe.n_dofs_per_cell(), fe.n_dofs_per_cell());
+    std::vector<types::global_dof_index> dofs(fe.n_dofs_per_cell());
+    for (const auto& cell : dof_handler.active_cell_iterators()) {
+      v.reinit(cell);
+      local = 0.0;
+      for (unsigned q = 0; q < quadrature.size(); ++q)
+        for (const unsigned i : u_shapes)
+          for (const unsigned j : u_shapes)
+            local(i, j) += density * (v[displacement].value(i, q) * v[displacement].value(j, q)) * v.JxW(q);
+      cell->get_dof_indices(dofs);
+      mass_matrix.add(dofs, local);
+    }
+  }
+
+  // The committed step's energies (energy.hpp) and, in dynamics, v_n+1 = v_n + Δt[(1 − γ)a_n +
+  // γ a_n+1] (the platens' at their speed) and a_n+1.
+  void commit_step() {
+    const double F0 = committed_full_residual * top_indicator, F = full_residual * top_indicator;
+    energy.external += 0.5 * (F0 + F) * (top_displacement - committed_top_displacement);
+    for (std::size_t p = 0; p < history.size(); ++p) {
+      const material::StepEnergy e = material::step_energy(parameters_at(p), options.degradation, history[p], iterate[p],
+                                                           scene.loading.confining);
+      energy.plastic += point_weight[p] * e.plastic;
+      energy.damage += point_weight[p] * e.damage;
+      energy.confinement += point_weight[p] * e.confinement;
+    }
+    if (!dynamic) return;
+    for (types::global_dof_index i = 0; i < velocity.size(); ++i)
+      velocity(i) = is_platen_dof[i] ? (top_y_dof[i] ? -platen_velocity : 0.0)
+                    : is_nonlocal_dof[i]
+                        ? 0.0
+                        : velocity(i) + step_time * ((1.0 - integrator.gamma) * acceleration(i) +
+                                                     integrator.gamma * iterate_acceleration(i));
+    acceleration = iterate_acceleration;
+    dynamic_time += step_time;
   }
 
   // u_x of the bottom vertex nearest x = 0 (vertex dofs of the system: u_x, u_y, then ε̄).
@@ -399,39 +479,189 @@ struct GradientDamageSolver::Impl {
     return r;
   }
 
-  struct Scratch {
+  // What one quadrature point gives R and K before the shape functions (docs/model.md §5): the
+  // stress of R_u, generalized-α's (1 − α_f)(σ_n+1 − σ_c·1) + α_f(σ_n − σ_c·1) in dynamics, and
+  // the inertia ρ((1 − α_m)a_n+1 + α_m a_n) with its derivative; the reactions take σ_n+1 and
+  // ρ a_n+1, the state at t_n+1.
+  struct PointTerms {
+    PointResult r;
+    Mandel stress = Mandel::Zero(), reaction_stress = Mandel::Zero();
+    double force_weight = 1.0;  // ∂(stress of R_u)/∂σ_n+1 = 1 − α_f
+    Tensor<1, 2> inertia, reaction_inertia;
+    double mass_coefficient = 0.0;  // ρ(1 − α_m)/(β Δt²) = ∂inertia/∂u
+    Mandel elastic_strain = Mandel::Zero(), dissipation_rate = Mandel::Zero();
+  };
+
+  // Per assembly thread (step-44's ScratchData): FEValues, the fields at the cell's points and the
+  // shape functions at the current point.
+  struct ScratchData {
     FEValues<2> values;
     std::vector<SymmetricTensor<2, 2>> strains;
     std::vector<double> nonlocal_values;
-    std::vector<Tensor<1, 2>> nonlocal_gradients;
-    std::vector<Mandel> shape_strain;  // sym∇φ_i embedded in 3×3, Mandel
-    Scratch(const FiniteElement<2>& fe, const Quadrature<2>& q)
+    std::vector<Tensor<1, 2>> nonlocal_gradients, inertia, accelerations;
+    std::vector<Mandel> B;                // sym∇φ_i embedded in 3×3 (Mandel) of the u shapes
+    std::vector<Tensor<1, 2>> N, grad_w;  // φ_i of u; ∇w_i of ε̄
+    std::vector<double> w;                // w_i of ε̄
+    ScratchData(const FiniteElement<2>& fe, const Quadrature<2>& q)
         : values(fe, q, update_values | update_gradients | update_JxW_values),
           strains(q.size()),
           nonlocal_values(q.size()),
           nonlocal_gradients(q.size()),
-          shape_strain(fe.n_dofs_per_cell()) {}
-    Scratch(const Scratch& o)
-        : values(o.values.get_fe(), o.values.get_quadrature(), o.values.get_update_flags()),
-          strains(o.strains.size()),
-          nonlocal_values(o.nonlocal_values.size()),
-          nonlocal_gradients(o.nonlocal_gradients.size()),
-          shape_strain(o.shape_strain.size()) {}
+          inertia(q.size()),
+          accelerations(q.size()),
+          B(fe.n_dofs_per_cell(), Mandel::Zero()),
+          N(fe.n_dofs_per_cell()),
+          grad_w(fe.n_dofs_per_cell()),
+          w(fe.n_dofs_per_cell(), 0.0) {}
+    ScratchData(const ScratchData& o) : ScratchData(o.values.get_fe(), o.values.get_quadrature()) {}
   };
 
-  struct Copy {
+  // One cell's contribution (step-44's PerTaskData): −R and K, the reactions' part, and why the
+  // material update failed, if it did.
+  struct PerTaskData {
     FullMatrix<double> matrix;
-    Vector<double> rhs, dissipation_gradient;
+    Vector<double> rhs, reaction, dissipation_gradient;
     std::vector<types::global_dof_index> indices;
     bool failed = false;
     material::UpdateStatus status = material::UpdateStatus::ok;
     Point<2> where;
     double material_seconds = 0.0;  // of the cell's point updates
-    explicit Copy(unsigned n) : matrix(n, n), rhs(n), dissipation_gradient(n), indices(n) {}
+    explicit PerTaskData(unsigned n) : matrix(n, n), rhs(n), reaction(n), dissipation_gradient(n), indices(n) {}
   };
 
-  // Residual R = [∫ sym∇v : (σ − σ_c·1); ∫ w (ε̄ − ε_eq) + l² ∇w·∇ε̄] and its tangent; the
-  // residual without constraints is kept for the reactions.
+  PointTerms point_terms(std::size_t point, const ScratchData& s, unsigned q) const {
+    PointTerms t;
+    const double sigma_c = scene.loading.confining;
+    t.r = evaluate_point(point, embed(s.strains[q]), gradient ? s.nonlocal_values[q] : 0.0);
+    if (t.r.update.status != material::UpdateStatus::ok) return t;
+    const material::State& next = t.r.update.state;
+    t.reaction_stress = material::to_mandel(next.stress - sigma_c * Tensor2::Identity());
+    t.stress = t.reaction_stress;
+    t.elastic_strain = material::to_mandel(next.elastic_strain);
+    if (dynamic) {
+      const double af = integrator.alpha_f;
+      t.force_weight = 1.0 - af;
+      t.stress = t.force_weight * t.reaction_stress +
+                 af * material::to_mandel(history[point].stress - sigma_c * Tensor2::Identity());
+      t.inertia = density * s.inertia[q];
+      t.reaction_inertia = density * s.accelerations[q];
+      t.mass_coefficient = density * (1.0 - integrator.alpha_m) / (integrator.beta * step_time * step_time);
+    }
+    // ∂(σ_c V − Ψ)/∂ε with ∂Ψ/∂ε ≈ εᵉ:C_t (σ when elastic): the part of the dissipation's
+    // derivative that plastic flow makes first order. Only the dissipation control needs it.
+    if (dissipation_controlled)
+      t.dissipation_rate = material::to_mandel(sigma_c * Tensor2::Identity()) - t.r.update.tangent.transpose() * t.elastic_strain;
+    return t;
+  }
+
+  // The shape functions of point q: B_i and φ_i of the u dofs, w_i and ∇w_i of the ε̄ dofs.
+  void shape_functions_at(ScratchData& s, unsigned q) const {
+    for (const unsigned i : u_shapes) {
+      s.B[i] = material::to_mandel(embed(s.values[displacement].symmetric_gradient(i, q)));
+      s.N[i] = s.values[displacement].value(i, q);
+    }
+    for (const unsigned i : nonlocal_shapes) {
+      s.w[i] = s.values[nonlocal].value(i, q);
+      s.grad_w[i] = s.values[nonlocal].gradient(i, q);
+    }
+  }
+
+  // The rows of u: −R_u = −∫ [sym∇v : stress + v·inertia], the reactions' +R_u at t_n+1, and
+  //  K_uu = ∂R_u/∂u = ∫ (1 − α_f) sym∇φ_i : C_t : sym∇φ_j + ρ(1 − α_m)/(β Δt²) φ_i·φ_j,
+  //  K_uē = ∂R_u/∂ε̄ = ∫ (1 − α_f) sym∇φ_i : ∂σ/∂ε̄ w_j.
+  void add_displacement_rows(const PointTerms& t, const ScratchData& s, double JxW, PerTaskData& c) const {
+    for (const unsigned i : u_shapes) {
+      c.rhs(i) -= (s.B[i].dot(t.stress) + s.N[i] * t.inertia) * JxW;
+      c.reaction(i) += (s.B[i].dot(t.reaction_stress) + s.N[i] * t.reaction_inertia) * JxW;
+      if (dissipation_controlled) c.dissipation_gradient(i) += s.B[i].dot(t.dissipation_rate) * JxW;
+      const Mandel c_i = t.force_weight * (t.r.update.tangent.transpose() * s.B[i]);
+      for (const unsigned j : u_shapes)
+        c.matrix(i, j) += (c_i.dot(s.B[j]) + t.mass_coefficient * (s.N[i] * s.N[j])) * JxW;
+      const double k_ue = t.force_weight * s.B[i].dot(t.r.dstress_dnonlocal) * JxW;
+      for (const unsigned j : nonlocal_shapes) c.matrix(i, j) += k_ue * s.w[j];
+    }
+  }
+
+  // The rows of ε̄: −R_ε̄ = −∫ [w(ε̄ − ε_eq) + l² ∇w·∇ε̄], and
+  //  K_ēu = ∂R_ε̄/∂u = −∫ w_i ∂ε_eq/∂ε : sym∇φ_j,
+  //  K_ēē = ∂R_ε̄/∂ε̄ = ∫ w_i w_j (1 − ∂ε_eq/∂ε̄) + l² ∇w_i·∇w_j.
+  void add_nonlocal_rows(const PointTerms& t, const ScratchData& s, unsigned q, double JxW, PerTaskData& c) const {
+    for (const unsigned i : nonlocal_shapes) {
+      const double w_i = s.w[i];
+      // −∂Ψ/∂ε̄ = −½ εᵉ:∂σ/∂ε̄ (secant damage): the energy damage growth releases.
+      if (dissipation_controlled) c.dissipation_gradient(i) -= 0.5 * t.elastic_strain.dot(t.r.dstress_dnonlocal) * w_i * JxW;
+      c.rhs(i) -= (w_i * (s.nonlocal_values[q] - t.r.source) + l2 * s.grad_w[i] * s.nonlocal_gradients[q]) * JxW;
+      for (const unsigned j : u_shapes) c.matrix(i, j) -= w_i * t.r.dsource_dstrain.dot(s.B[j]) * JxW;
+      for (const unsigned j : nonlocal_shapes)
+        c.matrix(i, j) += (w_i * s.w[j] * (1.0 - t.r.dsource_dnonlocal) + l2 * s.grad_w[i] * s.grad_w[j]) * JxW;
+    }
+  }
+
+  // The fields of the iterate at the cell's points: strain, ε̄ and its gradient, the inertia.
+  void fields_at_points(ScratchData& s) const {
+    s.values[displacement].get_function_symmetric_gradients(solution, s.strains);
+    if (gradient) {
+      s.values[nonlocal].get_function_values(solution, s.nonlocal_values);
+      s.values[nonlocal].get_function_gradients(solution, s.nonlocal_gradients);
+    }
+    if (dynamic) {
+      s.values[displacement].get_function_values(inertia_field, s.inertia);
+      s.values[displacement].get_function_values(iterate_acceleration, s.accelerations);
+    }
+  }
+
+  // step-44's assemble_one_cell: the material update at every point (into `iterate`) and the
+  // cell's −R and K.
+  void assemble_one_cell(const typename DoFHandler<2>::active_cell_iterator& cell, ScratchData& s, PerTaskData& c) {
+    s.values.reinit(cell);
+    cell->get_dof_indices(c.indices);
+    c.matrix = 0.0;
+    c.rhs = 0.0;
+    c.reaction = 0.0;
+    if (dissipation_controlled) c.dissipation_gradient = 0.0;
+    c.failed = false;
+    c.material_seconds = 0.0;
+    fields_at_points(s);
+    for (unsigned q = 0; q < quadrature.size(); ++q) {
+      const std::size_t point = cell->active_cell_index() * quadrature.size() + q;
+      const auto update_start = std::chrono::steady_clock::now();
+      const PointTerms t = point_terms(point, s, q);
+      c.material_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - update_start).count();
+      if (t.r.update.status != material::UpdateStatus::ok) {
+        c.failed = true;
+        c.status = t.r.update.status;
+        c.where = cell->center();
+        return;
+      }
+      iterate[point] = t.r.update.state;
+      shape_functions_at(s, q);
+      const double JxW = s.values.JxW(q);
+      add_displacement_rows(t, s, JxW, c);
+      add_nonlocal_rows(t, s, q, JxW, c);
+    }
+  }
+
+  // step-44's copy_local_to_global: the constrained system, and the unconstrained residual for the
+  // reactions (and the path controls).
+  void copy_local_to_global(const PerTaskData& c, bool& failed, std::string& failure) {
+    material_seconds += c.material_seconds;
+    material_updates += quadrature.size();
+    if (c.failed) {
+      if (!failed)
+        failure = std::string(c.status == material::UpdateStatus::invalid_input ? "non-finite strain"
+                                                                                : "return mapping did not converge") +
+                  " in the cell at (" + std::to_string(c.where[0]) + ", " + std::to_string(c.where[1]) + ") m";
+      failed = true;
+      return;
+    }
+    increment_constraints.distribute_local_to_global(c.matrix, c.rhs, c.indices, tangent, residual);
+    for (unsigned i = 0; i < c.indices.size(); ++i) full_residual(c.indices[i]) += c.reaction(i);
+    if (dissipation_controlled)
+      for (unsigned i = 0; i < c.indices.size(); ++i) dissipation_gradient(c.indices[i]) += c.dissipation_gradient(i);
+    if (path_controlled) full_tangent.add(c.indices, c.matrix);
+  }
+
+  // R and K of the coupled system at the iterate; false (with why) when a material update fails.
   bool assemble(std::string& failure) {
     TimerOutput::Scope phase(timer, "assembly");
     tangent = 0.0;
@@ -439,106 +669,56 @@ struct GradientDamageSolver::Impl {
     residual = 0.0;
     full_residual = 0.0;
     if (dissipation_controlled) dissipation_gradient = 0.0;
+    if (dynamic) iterate_kinematics();
     bool failed = false;
-    const double sigma_c = scene.loading.confining;
-    auto worker = [&](const typename DoFHandler<2>::active_cell_iterator& cell, Scratch& s, Copy& c) {
-      s.values.reinit(cell);
-      cell->get_dof_indices(c.indices);
-      c.matrix = 0.0;
-      c.rhs = 0.0;
-      if (dissipation_controlled) c.dissipation_gradient = 0.0;
-      c.failed = false;
-      c.material_seconds = 0.0;
-      s.values[displacement].get_function_symmetric_gradients(solution, s.strains);
-      if (gradient) {
-        s.values[nonlocal].get_function_values(solution, s.nonlocal_values);
-        s.values[nonlocal].get_function_gradients(solution, s.nonlocal_gradients);
-      }
-      const unsigned n = fe.n_dofs_per_cell();
-      for (unsigned q = 0; q < quadrature.size(); ++q) {
-        const std::size_t point = cell->active_cell_index() * quadrature.size() + q;
-        const Tensor2 strain = embed(s.strains[q]);
-        const auto update_start = std::chrono::steady_clock::now();
-        const PointResult r = evaluate_point(point, strain, gradient ? s.nonlocal_values[q] : 0.0);
-        c.material_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - update_start).count();
-        if (r.update.status != material::UpdateStatus::ok) {
-          c.failed = true;
-          c.status = r.update.status;
-          c.where = cell->center();
-          return;
-        }
-        iterate[point] = r.update.state;
-        const Mandel stress = material::to_mandel(r.update.state.stress - sigma_c * Tensor2::Identity());
-        // ∂(σ_c V − Ψ)/∂ε with ∂Ψ/∂ε ≈ εᵉ:C_t (σ when elastic): the part of the dissipation's
-        // derivative that plastic flow makes first order. Only the dissipation control needs it.
-        const Mandel elastic_strain = material::to_mandel(r.update.state.elastic_strain);
-        const Mandel dissipation_rate =
-            dissipation_controlled
-                ? Mandel(material::to_mandel(sigma_c * Tensor2::Identity()) - r.update.tangent.transpose() * elastic_strain)
-                : Mandel::Zero();
-        const double JxW = s.values.JxW(q);
-        for (unsigned i = 0; i < n; ++i)
-          s.shape_strain[i] = fe.system_to_component_index(i).first < 2
-                                  ? material::to_mandel(embed(s.values[displacement].symmetric_gradient(i, q)))
-                                  : Mandel::Zero();
-        for (unsigned i = 0; i < n; ++i) {
-          const bool u_i = fe.system_to_component_index(i).first < 2;
-          if (u_i) {
-            c.rhs(i) -= s.shape_strain[i].dot(stress) * JxW;
-            if (dissipation_controlled) c.dissipation_gradient(i) += s.shape_strain[i].dot(dissipation_rate) * JxW;
-            const Mandel c_i = r.update.tangent.transpose() * s.shape_strain[i];
-            for (unsigned j = 0; j < n; ++j) {
-              if (fe.system_to_component_index(j).first < 2) c.matrix(i, j) += c_i.dot(s.shape_strain[j]) * JxW;
-              else c.matrix(i, j) += s.shape_strain[i].dot(r.dstress_dnonlocal) * s.values[nonlocal].value(j, q) * JxW;
-            }
-          } else {
-            const double w_i = s.values[nonlocal].value(i, q);
-            // −∂Ψ/∂ε̄ = −½ εᵉ:∂σ/∂ε̄ (secant damage): the energy damage growth releases.
-            if (dissipation_controlled) c.dissipation_gradient(i) -= 0.5 * elastic_strain.dot(r.dstress_dnonlocal) * w_i * JxW;
-            const Tensor<1, 2> grad_w_i = s.values[nonlocal].gradient(i, q);
-            c.rhs(i) -= (w_i * (s.nonlocal_values[q] - r.source) + l2 * grad_w_i * s.nonlocal_gradients[q]) * JxW;
-            for (unsigned j = 0; j < n; ++j) {
-              if (fe.system_to_component_index(j).first < 2)
-                c.matrix(i, j) -= w_i * r.dsource_dstrain.dot(s.shape_strain[j]) * JxW;
-              else
-                c.matrix(i, j) += (w_i * s.values[nonlocal].value(j, q) * (1.0 - r.dsource_dnonlocal) +
-                                   l2 * grad_w_i * s.values[nonlocal].gradient(j, q)) *
-                                  JxW;
-            }
-          }
-        }
-      }
-    };
-    auto copier = [&](const Copy& c) {
-      material_seconds += c.material_seconds;
-      material_updates += quadrature.size();
-      if (c.failed) {
-        if (!failed)
-          failure = std::string(c.status == material::UpdateStatus::invalid_input ? "non-finite strain"
-                                                                                  : "return mapping did not converge") +
-                    " in the cell at (" + std::to_string(c.where[0]) + ", " + std::to_string(c.where[1]) + ") m";
-        failed = true;
-        return;
-      }
-      increment_constraints.distribute_local_to_global(c.matrix, c.rhs, c.indices, tangent, residual);
-      for (unsigned i = 0; i < c.indices.size(); ++i) full_residual(c.indices[i]) -= c.rhs(i);
-      if (dissipation_controlled)
-        for (unsigned i = 0; i < c.indices.size(); ++i) dissipation_gradient(c.indices[i]) += c.dissipation_gradient(i);
-      if (path_controlled) full_tangent.add(c.indices, c.matrix);
-    };
-    WorkStream::run(dof_handler.begin_active(), dof_handler.end(), worker, copier, Scratch(fe, quadrature),
-                    Copy(fe.n_dofs_per_cell()));
+    WorkStream::run(
+        dof_handler.begin_active(), dof_handler.end(),
+        [this](const auto& cell, ScratchData& s, PerTaskData& c) { assemble_one_cell(cell, s, c); },
+        [&](const PerTaskData& c) { copy_local_to_global(c, failed, failure); }, ScratchData(fe, quadrature),
+        PerTaskData(fe.n_dofs_per_cell()));
     return !failed;
   }
 
-  // ‖R‖ over the free u and ε̄ dofs separately (different units).
-  std::pair<double, double> residual_norms() const {
-    double u = 0.0, e = 0.0;
+  // a_n+1 of the iterate from Newmark's u_n+1 = u_n + Δt v_n + Δt²[(½ − β)a_n + β a_n+1], and
+  // generalized-α's (1 − α_m)a_n+1 + α_m a_n. The platens move at constant speed: a = 0 there.
+  void iterate_kinematics() {
+    const double b = integrator.beta, dt = step_time;
+    for (types::global_dof_index i = 0; i < solution.size(); ++i) {
+      const bool moving = !is_nonlocal_dof[i] && !is_platen_dof[i];
+      iterate_acceleration(i) =
+          moving ? (solution(i) - committed_solution(i) - dt * velocity(i)) / (b * dt * dt) - (0.5 - b) / b * acceleration(i)
+                 : 0.0;
+      inertia_field(i) = (1.0 - integrator.alpha_m) * iterate_acceleration(i) + integrator.alpha_m * acceleration(i);
+    }
+  }
+
+  // The Newton residual of an iterate and its convergence, shared by the Newton loops: ‖R_u‖ and
+  // ‖R_ε̄‖ over the free dofs (different units), each against its reference of the step.
+  struct Convergence {
+    double u = 0.0, nonlocal = 0.0;              // of the iterate
+    double reference_u = 1.0, reference_nonlocal = 1.0;
+    double merit() const { return std::hypot(u / reference_u, nonlocal / reference_nonlocal); }
+    bool finite() const { return std::isfinite(u) && std::isfinite(nonlocal); }
+    bool within(double tolerance) const { return u <= tolerance * reference_u && nonlocal <= tolerance * reference_nonlocal; }
+    void record(NewtonReport& report, int iteration) const {
+      report.residuals.push_back(u / reference_u);
+      report.nonlocal_residuals.push_back(nonlocal / reference_nonlocal);
+      report.iterations = iteration;
+    }
+  };
+
+  // ‖R_u‖ and ‖R_ε̄‖ of the assembled residual, against the floors of a step that starts in
+  // equilibrium (a force of 1e-12 E·W, a field of 1e-6 κ0·W·H).
+  Convergence residual_norms() const {
+    Convergence c;
     for (types::global_dof_index i = 0; i < residual.size(); ++i) {
       if (increment_constraints.is_constrained(i)) continue;
-      (is_nonlocal_dof[i] ? e : u) += residual(i) * residual(i);
+      (is_nonlocal_dof[i] ? c.nonlocal : c.u) += residual(i) * residual(i);
     }
-    return {std::sqrt(u), std::sqrt(e)};
+    c.u = std::sqrt(c.u), c.nonlocal = std::sqrt(c.nonlocal);
+    c.reference_u = 1e-12 * parameters.E * scene.geometry.width;
+    c.reference_nonlocal = 1e-6 * parameters.kappa0 * scene.geometry.width * scene.geometry.height;
+    return c;
   }
 
   // The predictor adds the homogeneous field (0, Δu·y/H) of the platen increment to every u_y, so
@@ -561,43 +741,64 @@ struct GradientDamageSolver::Impl {
     hanging.distribute(solution);
   }
 
+  // Displacement control, quasi-static or one generalized-α time step of Δt = |Δu|/v_platen:
+  // Newton with a backtracking line search, converged when both residuals are below the
+  // tolerance times those of the predictor.
   NewtonReport newton(double uy) {
     NewtonReport report;
+    if (dynamic) step_time = std::abs(uy - committed_top_displacement) / platen_velocity;
     top_displacement = uy;
     apply_platen_displacement(uy);
-    double first_u = 0.0, first_e = 0.0;
-    const double force_floor = 1e-12 * parameters.E * scene.geometry.width;
-    const double field_floor = 1e-6 * parameters.kappa0 * scene.geometry.width * scene.geometry.height;
-    for (int it = 0; it <= settings.max_iterations; ++it) {
-      std::string failure;
-      if (!assemble(failure)) {
-        report.failure = failure;
-        return report;
-      }
-      const auto [ru, re] = residual_norms();
-      if (it == 0) {
-        first_u = std::max(ru, force_floor);
-        first_e = std::max(re, field_floor);
-      }
-      report.residuals.push_back(ru / first_u);
-      report.nonlocal_residuals.push_back(re / first_e);
-      report.iterations = it;
-      if (!std::isfinite(ru) || !std::isfinite(re)) {
+    if (!assemble(report.failure)) return report;
+    Convergence c = residual_norms();
+    c.reference_u = std::max(c.u, c.reference_u);
+    c.reference_nonlocal = std::max(c.nonlocal, c.reference_nonlocal);
+    c.record(report, 0);
+    for (int it = 1; it <= settings.max_iterations; ++it) {
+      if (!c.finite()) {
         report.failure = "non-finite residual";
         return report;
       }
-      if (it > 0 && ru <= settings.newton_tolerance * first_u && re <= settings.newton_tolerance * first_e) {
-        report.converged = true;
-        return report;
-      }
-      if (it == settings.max_iterations) break;
       if (!factorise(report)) return report;
       Vector<double> increment(residual);
       solve_increment(increment);
-      solution += increment;
+      if (!line_search(increment, c, report)) return report;
+      c.record(report, it);
+      if (c.within(settings.newton_tolerance)) {
+        report.converged = true;
+        return report;
+      }
     }
     report.failure = "no convergence in " + std::to_string(settings.max_iterations) + " iterations";
     return report;
+  }
+
+  // Backtracking on the residual (Armijo's test on the merit ‖R‖ with halving, at most
+  // max_line_search_cuts): the full Newton step where it reduces the residual, else the largest
+  // fraction 1/2^k that does; a failed material update counts as no reduction. The last fraction
+  // is taken even without reduction (Newton may still recover), its iterate assembled.
+  bool line_search(const Vector<double>& step, Convergence& c, NewtonReport& report) {
+    static constexpr int max_line_search_cuts = 4;
+    line_start = solution;
+    const double merit = c.merit();
+    double fraction = 1.0;
+    for (int cut = 0;; ++cut, fraction *= 0.5) {
+      solution = line_start;
+      solution.add(fraction, step);
+      std::string failure;
+      const bool assembled = assemble(failure);
+      if (assembled) {
+        const Convergence trial = residual_norms();
+        c.u = trial.u, c.nonlocal = trial.nonlocal;
+        if ((c.finite() && c.merit() <= (1.0 - 1e-4 * fraction) * merit) || cut == max_line_search_cuts) {
+          report.line_search_cuts += cut;
+          return true;
+        }
+      } else if (cut == max_line_search_cuts) {
+        report.failure = failure;
+        return false;
+      }
+    }
   }
 
   // UMFPACK of the constrained tangent; a singular one ends the Newton loop with its diagnostic.
@@ -651,88 +852,89 @@ struct GradientDamageSolver::Impl {
     NewtonReport report;
     const double lambda0 = committed_top_displacement;
     solution = committed_solution;
-    std::string failure;
-    if (!assemble(failure)) {
-      report.failure = failure;
-      return report;
-    }
+    if (!assemble(report.failure)) return report;
     const double F0 = full_residual * top_indicator;
-    double lambda = lambda0, first_u = 0.0, first_e = 0.0;
-    const double force_floor = 1e-12 * parameters.E * scene.geometry.width;
-    const double field_floor = 1e-6 * parameters.kappa0 * scene.geometry.width * scene.geometry.height;
-    Vector<double> k(solution.size()), h(solution.size()), x1(solution.size()), x2(solution.size());
+    double lambda = lambda0;
+    Convergence reference;
     for (int it = 0; it <= settings.max_iterations; ++it) {
-      if (it > 0 && !assemble(failure)) {
-        report.failure = failure;
-        return report;
-      }
-      const auto [ru, re] = residual_norms();
+      if (it > 0 && !assemble(report.failure)) return report;
+      Convergence c = residual_norms();
       const double F = full_residual * top_indicator;
       top_displacement = lambda;
       const double g = dissipation ? dissipation_of_iterate(F0, F) - target
                                    : solution(neck_below) - solution(neck_above) - target;
       if (it == 0) {
-        first_u = std::max({ru, force_floor, std::abs(F0) * 1e-3});
-        first_e = std::max(re, field_floor);
+        reference.reference_u = std::max({c.u, c.reference_u, std::abs(F0) * 1e-3});
+        reference.reference_nonlocal = std::max(c.nonlocal, c.reference_nonlocal);
       }
       // The committed state is in equilibrium: as the displacement Newton measures against its
       // predictor's residual, this one measures against that of its first step (else the
       // tolerance asks for 1e-12|F0|, below the rounding of a strongly softened bar).
-      if (it == 1) first_u = std::max(first_u, ru);
-      report.residuals.push_back(ru / first_u);
-      report.nonlocal_residuals.push_back(re / first_e);
-      report.iterations = it;
-      if (!std::isfinite(ru) || !std::isfinite(re) || !std::isfinite(g)) {
+      if (it == 1) reference.reference_u = std::max(reference.reference_u, c.u);
+      c.reference_u = reference.reference_u, c.reference_nonlocal = reference.reference_nonlocal;
+      c.record(report, it);
+      if (!c.finite() || !std::isfinite(g)) {
         report.failure = "non-finite residual";
         return report;
       }
-      if (it > 0 && ru <= settings.newton_tolerance * first_u && re <= settings.newton_tolerance * first_e &&
-          std::abs(g) <= 1e-6 * std::abs(target)) {
+      if (it > 0 && c.within(settings.newton_tolerance) && std::abs(g) <= 1e-6 * std::abs(target)) {
         report.converged = true;
         return report;
       }
       if (it == settings.max_iterations) break;
       if (!factorise(report)) return report;
-      full_tangent.vmult(k, top_indicator);  // ∂R/∂λ
-      x1 = residual;
-      solve_increment(x1);
-      x2 = k;
-      x2 *= -1.0;
-      increment_constraints.set_zero(x2);
-      solve_increment(x2);
-      double ga_x1, ga_x2, g_lambda;
-      if (dissipation) {
-        full_tangent.Tvmult(h, top_indicator);  // ∂F/∂a
-        h *= 0.5 * (lambda - lambda0);
-        h += dissipation_gradient;
-        ga_x1 = h * x1, ga_x2 = h * x2;
-        g_lambda = 0.5 * (F0 + F) + top_indicator * h;
-      } else {
-        ga_x1 = x1(neck_below) - x1(neck_above), ga_x2 = x2(neck_below) - x2(neck_above);
-        g_lambda = 0.0;
-      }
-      const double denominator = ga_x2 + g_lambda;
-      if (denominator == 0.0 || !std::isfinite(denominator)) {
-        report.failure = "the path constraint has no derivative";
-        return report;
-      }
-      // The bordered step with an approximate g_a can overshoot: at most one initial load step of
-      // platen travel per iteration, the whole correction scaled alike.
-      double dlambda = -(g + ga_x1) / denominator, scale = 1.0;
-      // An iterate where no damage grows (the committed one: ε̄ = κ) has the unloading tangent, and
-      // an elastic step dissipates nothing to first order: the denominator is rounding and so is
-      // the step's sign. Unloading would stay elastic and Newton would cycle there; step the way
-      // the platen force works, which loads.
-      if (dissipation && std::abs(denominator) <= 1e-8 * std::abs(F0) && dlambda * F0 < 0.0) dlambda = -dlambda;
-      const double largest = settings.initial_step * scene.geometry.height;
-      if (std::abs(dlambda) > largest) scale = largest / std::abs(dlambda), dlambda *= scale;
-      solution.add(scale, x1, dlambda, x2);
-      solution.add(dlambda, top_indicator);
-      lambda += dlambda;
-      hanging.distribute(solution);
+      if (!bordered_step(dissipation, g, F0, F, lambda, report)) return report;
     }
     report.failure = "no convergence in " + std::to_string(settings.max_iterations) + " iterations";
     return report;
+  }
+
+  // One bordered Newton correction of (a, λ) for the constraint value g, with the factorised
+  // tangent; false when the constraint has no derivative.
+  bool bordered_step(bool dissipation, double g, double F0, double F, double& lambda, NewtonReport& report) {
+    const double lambda0 = committed_top_displacement;
+    Vector<double>& k = bordered[0];
+    Vector<double>& h = bordered[1];
+    Vector<double>& x1 = bordered[2];
+    Vector<double>& x2 = bordered[3];
+    full_tangent.vmult(k, top_indicator);  // ∂R/∂λ
+    x1 = residual;
+    solve_increment(x1);
+    x2 = k;
+    x2 *= -1.0;
+    increment_constraints.set_zero(x2);
+    solve_increment(x2);
+    double ga_x1, ga_x2, g_lambda;
+    if (dissipation) {
+      full_tangent.Tvmult(h, top_indicator);  // ∂F/∂a
+      h *= 0.5 * (lambda - lambda0);
+      h += dissipation_gradient;
+      ga_x1 = h * x1, ga_x2 = h * x2;
+      g_lambda = 0.5 * (F0 + F) + top_indicator * h;
+    } else {
+      ga_x1 = x1(neck_below) - x1(neck_above), ga_x2 = x2(neck_below) - x2(neck_above);
+      g_lambda = 0.0;
+    }
+    const double denominator = ga_x2 + g_lambda;
+    if (denominator == 0.0 || !std::isfinite(denominator)) {
+      report.failure = "the path constraint has no derivative";
+      return false;
+    }
+    // The bordered step with an approximate g_a can overshoot: at most one initial load step of
+    // platen travel per iteration, the whole correction scaled alike.
+    double dlambda = -(g + ga_x1) / denominator, scale = 1.0;
+    // An iterate where no damage grows (the committed one: ε̄ = κ) has the unloading tangent, and
+    // an elastic step dissipates nothing to first order: the denominator is rounding and so is
+    // the step's sign. Unloading would stay elastic and Newton would cycle there; step the way
+    // the platen force works, which loads.
+    if (dissipation && std::abs(denominator) <= 1e-8 * std::abs(F0) && dlambda * F0 < 0.0) dlambda = -dlambda;
+    const double largest = settings.initial_step * scene.geometry.height;
+    if (std::abs(dlambda) > largest) scale = largest / std::abs(dlambda), dlambda *= scale;
+    solution.add(scale, x1, dlambda, x2);
+    solution.add(dlambda, top_indicator);
+    lambda += dlambda;
+    hanging.distribute(solution);
+    return true;
   }
 
   // u_y of the vertex nearest (0, y): the ends of the neck gauge.
@@ -829,6 +1031,7 @@ double GradientDamageSolver::step_dissipation() const {
 }
 
 void GradientDamageSolver::commit() {
+  impl_->commit_step();
   impl_->history = impl_->iterate;
   impl_->committed_solution = impl_->solution;
   impl_->committed_full_residual = impl_->full_residual;
@@ -847,7 +1050,9 @@ std::string GradientDamageSolver::committed_state() const {
   std::ostringstream bytes;
   {
     boost::archive::binary_oarchive archive(bytes);
-    archive << m.committed_solution << m.committed_full_residual << m.committed_top_displacement << m.history;
+    archive << m.committed_solution << m.committed_full_residual << m.committed_top_displacement << m.history
+            << m.velocity << m.acceleration << m.dynamic_time << m.energy.external << m.energy.plastic << m.energy.damage
+            << m.energy.confinement;
   }
   return bytes.str();
 }
@@ -859,7 +1064,11 @@ void GradientDamageSolver::restore_committed_state(const std::string& archive_by
   Vector<double> solution, full_residual;
   double top_displacement = 0.0;
   std::vector<material::State> history;
-  archive >> solution >> full_residual >> top_displacement >> history;
+  Vector<double> velocity, acceleration;
+  double dynamic_time = 0.0;
+  Impl::EnergySums energy;
+  archive >> solution >> full_residual >> top_displacement >> history >> velocity >> acceleration >> dynamic_time >>
+      energy.external >> energy.plastic >> energy.damage >> energy.confinement;
   if (solution.size() != m.dof_handler.n_dofs() || full_residual.size() != m.dof_handler.n_dofs() ||
       history.size() != m.history.size())
     throw std::invalid_argument("a state of " + std::to_string(solution.size()) + " dofs and " +
@@ -869,6 +1078,9 @@ void GradientDamageSolver::restore_committed_state(const std::string& archive_by
   m.committed_full_residual = full_residual;
   m.committed_top_displacement = m.top_displacement = top_displacement;
   m.history = m.iterate = history;
+  m.velocity = velocity, m.acceleration = acceleration;
+  m.dynamic_time = dynamic_time;
+  m.energy = energy;
 }
 
 Measures GradientDamageSolver::measures() const {
@@ -908,6 +1120,15 @@ Measures GradientDamageSolver::measures() const {
   }
   out.von_mises = q_sum / volume;
   out.volume_force = excess_yy / H + sigma_c * W;
+  if (m.dynamic) out.kinetic_energy = 0.5 * m.mass_matrix.matrix_norm_square(m.velocity);
+  out.external_work = m.energy.external;
+  for (std::size_t p = 0; p < m.history.size(); ++p)
+    out.elastic_energy += m.point_weight[p] * material::stored_energy(m.parameters_at(p), m.options.degradation,
+                                                                      m.history[p], sigma_c);
+  out.plastic_dissipation = m.energy.plastic;
+  out.damage_dissipation = m.energy.damage;
+  out.confinement_plastic_work = m.energy.confinement;
+  out.time = m.dynamic_time;
   return out;
 }
 

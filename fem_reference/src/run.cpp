@@ -148,7 +148,8 @@ void write_figures(const std::filesystem::path& dir, const scene::Scene& scene, 
 
 const std::vector<std::string> curve_columns = {
     "step",        "axial_strain", "axial_force", "axial_stress",      "differential_stress", "von_mises_q",
-    "bottom_force", "face_force",  "max_damage",  "newton_iterations", "load_step"};
+    "bottom_force", "face_force",  "max_damage",  "newton_iterations", "load_step", "kinetic_energy",
+    "external_work", "ekin_over_wext", "time"};
 
 void write_final_outputs(const scene::Scene& scene, const GradientDamageSolver& solver, const RunOptions& o) {
   solver.timed("output", [&] {
@@ -174,6 +175,7 @@ RunSummary summary_of(const GradientDamageSolver& solver, const RunProgress& p, 
   summary.diagnostic = path.diagnostic;
   summary.peak_differential_stress = p.peak_differential_stress;
   summary.strain_at_peak = p.strain_at_peak;
+  summary.max_ekin_over_wext = p.max_ekin_over_wext;
   summary.final_strain = p.path.strain;
   summary.wall_seconds = p.wall_seconds;
   summary.phases = solver.phase_times();
@@ -185,8 +187,11 @@ RunSummary summary_of(const GradientDamageSolver& solver, const RunProgress& p, 
 void record_curve_row(io::CsvWriter& curve, const GradientDamageSolver& solver, RunProgress& p, int iterations,
                       double load_step) {
   const Measures m = solver.measures();
+  const double ekin_over_wext = m.external_work > 0.0 ? m.kinetic_energy / m.external_work : 0.0;
   curve.row({double(p.path.steps), m.axial_strain, m.axial_force, m.axial_stress, m.differential_stress, m.von_mises,
-             m.bottom_force, m.face_force, m.max_damage, double(iterations), load_step});
+             m.bottom_force, m.face_force, m.max_damage, double(iterations), load_step, m.kinetic_energy,
+             m.external_work, ekin_over_wext, m.time});
+  p.max_ekin_over_wext = std::max(p.max_ekin_over_wext, ekin_over_wext);
   if (m.differential_stress > p.peak_differential_stress) {
     p.peak_differential_stress = m.differential_stress;
     p.strain_at_peak = m.axial_strain;
@@ -265,6 +270,7 @@ io::RunRecord record_of(io::RunRecord r, const RunSummary& s) {
   for (const PhaseTime& phase : s.phases) r.phase_seconds.emplace_back(phase.name, phase.seconds);
   r.final_strain = s.final_strain;
   r.peak_differential_stress = s.peak_differential_stress, r.strain_at_peak = s.strain_at_peak;
+  r.max_ekin_over_wext = s.max_ekin_over_wext;
   return r;
 }
 

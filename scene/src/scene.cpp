@@ -79,6 +79,13 @@ FemSettings read_fem(TableReader t, const Loading& loading) {
   f.control = t.enumeration<PathControl>("control", {{"displacement", PathControl::displacement},
                                                      {"dissipation", PathControl::dissipation},
                                                      {"neck", PathControl::neck}});
+  f.dynamics = t.enumeration<FemDynamics>("dynamics", {{"quasi_static", FemDynamics::quasi_static},
+                                                       {"implicit", FemDynamics::implicit}});
+  f.spectral_radius = t.number("rho_infinity", Range::closed(0.0, 1.0), f.spectral_radius);
+  if (f.dynamics == FemDynamics::implicit && f.control != PathControl::displacement)
+    t.fail("control", f.control == PathControl::neck ? "\"neck\"" : "\"dissipation\"",
+           "must be \"displacement\" with dynamics = \"implicit\" (the platen moves in time; the path controls are "
+           "for quasi_static)");
   t.finish();
   return f;
 }

@@ -63,6 +63,11 @@ TEST(Scene, BadScenesAreRejectedWithTheKeyAndRange) {
       "geometry.notch.depth' = 0.006: must be in (0, 0.005)");
   has(error_of(base + "[fem]\nelement_size = 1e-3\ndegree_displacement = 4\n"), "fem.degree_displacement");
   has(error_of(base + "[fem]\nelement_size = 1e-3\ninitial_step = 1e-3\nmin_step = 1e-2\n"), "fem.min_step");
+  has(error_of(base + "[fem]\nelement_size = 1e-3\ndynamics = \"sideways\"\n"), "fem.dynamics");
+  has(error_of(base + "[fem]\nelement_size = 1e-3\ndynamics = \"sideways\"\n"), "quasi_static");
+  has(error_of(base + "[fem]\nelement_size = 1e-3\ndynamics = \"implicit\"\nrho_infinity = -0.5\n"),
+      "fem.rho_infinity' = -0.5: must be in [0, 1]");
+  has(error_of(base + "[fem]\nelement_size = 1e-3\ndynamics = \"implicit\"\ncontrol = \"neck\"\n"), "fem.control");
   has(error_of(base + "[sph]\ndelta = 1e-3\n[heterogeneity]\nrelative_sd = 0.01\n"), "missing key 'heterogeneity.seed'");
   has(error_of(base + "[sph]\ndelta = 1e-3\n[loading]\nx = 1\n"), "scene.toml:");
   has(error_of(base + "[sph]\ndelta = 1e-3\n[output]\nfigures = 3\n"), "output.figures");

@@ -25,6 +25,15 @@ struct Measures {
   double differential_stress = 0.0;  // q_d = σ_c − F/W
   double von_mises = 0.0;            // volume-averaged von Mises q
   double max_damage = 0.0;
+  // Energies [J/m] (docs/model.md §3, "Energy"): W_ext + W_cp = E_kin + W_el + D_p + D_d, plus the
+  // integrator's numerical dissipation in dynamics (ρ∞ < 1).
+  double kinetic_energy = 0.0;            // ½ vᵀMv (0 when quasi-static)
+  double external_work = 0.0;             // of the platen load beyond the confinement, W_ext
+  double elastic_energy = 0.0;            // W_el, stored beyond the confinement
+  double plastic_dissipation = 0.0;       // D_p
+  double damage_dissipation = 0.0;        // D_d
+  double confinement_plastic_work = 0.0;  // W_cp, of σ_c on the plastic volume change
+  double time = 0.0;                      // of the dynamic problem [s] (0 when quasi-static)
 };
 
 // The state of one cell (averaged over its quadrature points) at its centre.
@@ -39,6 +48,7 @@ struct NewtonReport {
   std::vector<double> residuals;           // ‖R_u‖ relative to the step's first, per iteration
   std::vector<double> nonlocal_residuals;  // ‖R_ε̄‖ likewise
   std::string failure;            // why it did not converge
+  int line_search_cuts = 0;       // halvings of the Newton step, over the iterations
 };
 
 // Wall time of one phase of a run (deal.II's TimerOutput).
@@ -165,6 +175,7 @@ struct RunSummary {
   long steps = 0, newton_iterations = 0, cuts = 0;
   double wall_seconds = 0.0, final_strain = 0.0;
   double peak_differential_stress = 0.0, strain_at_peak = 0.0;
+  double max_ekin_over_wext = 0.0;
   bool stopped = false;      // at the minimum load step
   // Ctrl-C or SIGTERM (signal_number): the curve, a last VTU and the checkpoint are written.
   bool interrupted = false;

@@ -49,6 +49,9 @@ struct SphSettings {
 };
 
 enum class PathControl { displacement, dissipation, neck };
+// The FEM's problem: quasi-static equilibrium, or the dynamic one the SPH solves (inertia with the
+// SPH's time scaling), integrated implicitly by generalized-α (docs/model.md §5).
+enum class FemDynamics { quasi_static, implicit };
 
 struct FemSettings {
   double element_size = 0.0;   // [m]
@@ -59,6 +62,8 @@ struct FemSettings {
   long max_iterations = 25;
   double viscous_time = 0.0;   // τ of the viscous damage regularisation [s]; 0: rate-independent
   PathControl control = PathControl::displacement;  // how the path is followed once damage grows
+  FemDynamics dynamics = FemDynamics::quasi_static;
+  double spectral_radius = 0.8;  // ρ∞ of generalized-α, in [0, 1]: 1 keeps every frequency, 0 damps the highest at once
 };
 
 struct OutputSettings {
