@@ -192,3 +192,35 @@ TEST(Bifurcation, DamageOnsetLosesEllipticityAtOnce) {
   }
   FAIL() << "no damage along the path";
 }
+
+TEST(Bifurcation, PlasticDriverOnsetOnTheHardeningCapLosesEllipticityAtOnce) {
+  // Why the quasi-static FEM stops at the first damaging step of Tuffeau at −4 MPa (the bonded
+  // platen corners reach p ≈ −6.2 MPa, q ≈ 4.8 MPa, p_c ≈ −7.6 MPa, det A/det Aᵉ = +0.18 just
+  // before onset, −10 once κ grows): the cap still hardens (H > 0), but dd/dκ at κ0 = 1/κ0 + ab
+  // ≈ 5400 makes the rate problem lose ellipticity in the step damage starts. Signs only (Eq. 43).
+  const Parameters p = preset_or_die("tuffeau");
+  const ModelOptions o;  // plastic driver, secant stress
+  State s = initial_state(p, -4e6);
+  const Tensor2 rate = diag(-0.2, -1.0, 0.0) * 1e-5;  // compaction with some lateral compression
+  for (int i = 1; i <= 2000; ++i) {
+    const State before = s;
+    const Update u = local_step(p, o, s, rate * i, true);
+    s = u.state;
+    if (s.damage == 0.0) continue;
+    ASSERT_TRUE(before.plastic && s.plastic);
+    EXPECT_LT(mean(before.stress), 0.5 * before.pc) << "on the cap";
+    EXPECT_GT(plastic_modulus(p, before.stress, before.pc), 0.0) << "hardening";
+    const double r_before = bifurcation_minimum(p, o, before).ratio, r = bifurcation_minimum(p, o, s).ratio;
+    // At fixed strain the ε̄ equation stays well posed (∂ε_eq/∂ε̄ < 1): the instability is the
+    // displacement's, which is what the acoustic tensor measures.
+    const double feedback = equivalent_strain_after_update(p, o, before, u).dnonlocal;
+    std::printf("plastic-driver onset at step %d (p %.3g, q %.3g, p_c %.3g MPa): det A/det Ae %.3f -> %.3f, "
+                "d eps_eq/d ebar %.3f\n",
+                i, mean(s.stress) * 1e-6, von_mises(s.stress) * 1e-6, s.pc * 1e-6, r_before, r, feedback);
+    EXPECT_GT(r_before, 0.0);
+    EXPECT_LT(r, 0.0);
+    EXPECT_LT(feedback, 1.0);
+    return;
+  }
+  FAIL() << "no damage along the path";
+}
