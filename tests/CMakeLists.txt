@@ -36,7 +36,7 @@ target_link_libraries(scene_tests PRIVATE scene)
 crushband_test(verification_tests verification/material_point_driver_test.cpp verification/band_width_test.cpp
   verification/compare_test.cpp verification/kernel_moments_test.cpp verification/laplacian_test.cpp
   verification/stability_test.cpp verification/studies_test.cpp verification/paper_test.cpp
-  verification/sph_point_test.cpp)
+  verification/sph_point_test.cpp verification/band_angles_test.cpp verification/scorecard_test.cpp)
 target_compile_definitions(verification_tests PRIVATE CRUSHBAND_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(verification_tests PRIVATE verification)
 

@@ -1,6 +1,8 @@
 add_library(verification
   src/material_point_driver.cpp
   src/band_width.cpp
+  src/band_angles.cpp
+  src/scorecard.cpp
   src/compare.cpp
   src/kernel_moments.cpp
   src/laplacian.cpp

@@ -11,6 +11,7 @@
 #include "crushband/io/csv.hpp"
 #include "crushband/scene/scene.hpp"
 #include "crushband/sph/run.hpp"
+#include "crushband/verification/band_angles.hpp"
 
 namespace crushband::verification {
 
@@ -128,33 +129,13 @@ double first_band_strain(const fs::path& curve_csv, double fraction) {
 BandPattern band_pattern(std::span<const double> x, std::span<const double> y, std::span<const double> damage,
                          double spacing) {
   BandPattern b;
-  std::vector<std::size_t> crushed;
-  for (std::size_t i = 0; i < damage.size(); ++i)
-    if (damage[i] >= 0.5) crushed.push_back(i);
+  const std::vector<std::size_t> crushed = crushed_particles(damage);
   b.crushed_fraction = damage.empty() ? 0.0 : double(crushed.size()) / double(damage.size());
   if (b.crushed_fraction < 0.005) return b.mode = "no band", b;
-  // The fullest strip; among equally full ones, the one whose particles lie closest together
-  // across it (a strip a few degrees off a straight band can still hold all of it).
-  const double strip = 4.0 * spacing;
-  std::vector<double> s(crushed.size()), sum(crushed.size() + 1), sum2(crushed.size() + 1);
-  double best_spread = INFINITY;
-  for (int degrees = -89; degrees <= 89; ++degrees) {
-    const double beta = degrees * std::numbers::pi / 180.0;
-    for (std::size_t k = 0; k < crushed.size(); ++k)
-      s[k] = -std::sin(beta) * x[crushed[k]] + std::cos(beta) * y[crushed[k]];
-    std::sort(s.begin(), s.end());
-    for (std::size_t k = 0; k < s.size(); ++k) sum[k + 1] = sum[k] + s[k], sum2[k + 1] = sum2[k] + s[k] * s[k];
-    for (std::size_t lo = 0, hi = 0; lo < s.size(); ++lo) {  // windows [s_lo, s_lo + strip]
-      while (hi < s.size() && s[hi] <= s[lo] + strip) ++hi;
-      const double count = double(hi - lo), share = count / double(s.size());
-      const double mean = (sum[hi] - sum[lo]) / count, spread = (sum2[hi] - sum2[lo]) / count - mean * mean;
-      if (share > b.concentration + 1e-12 || (share > b.concentration - 1e-12 && spread < best_spread)) {
-        b.concentration = share, best_spread = spread;
-        b.angle_deg = std::abs(degrees);
-        b.offset = mean;
-      }
-    }
-  }
+  const Strip best = fullest_strip(x, y, crushed, 4.0 * spacing);
+  b.concentration = double(best.particles.size()) / double(crushed.size());
+  b.angle_deg = std::abs(best.beta_deg);
+  b.offset = best.offset;
   b.mode = b.crushed_fraction > 0.6  ? "whole specimen crushed"
            : b.angle_deg < 15.0      ? "horizontal compaction band"
            : b.angle_deg < 50.0      ? "shear-enhanced compaction band"

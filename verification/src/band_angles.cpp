@@ -1,0 +1,151 @@
+#include "crushband/verification/band_angles.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "crushband/verification/band_width.hpp"
+
+namespace crushband::verification {
+
+namespace {
+
+double radians(int degrees) { return degrees * std::numbers::pi / 180.0; }
+
+// The position along the normal (−sin β, cos β) of the direction β.
+double across(double x, double y, int beta_deg) {
+  return -std::sin(radians(beta_deg)) * x + std::cos(radians(beta_deg)) * y;
+}
+
+// The members not in `removed` (both in increasing order).
+std::vector<std::size_t> without(const std::vector<std::size_t>& members, const std::vector<std::size_t>& removed) {
+  std::vector<std::size_t> rest;
+  std::set_difference(members.begin(), members.end(), removed.begin(), removed.end(), std::back_inserter(rest));
+  return rest;
+}
+
+// The crushed fraction of the particles within 2Δ of the centre of their bounding box.
+double neck_crushed_fraction(std::span<const double> x, std::span<const double> y, std::span<const double> damage,
+                             double spacing) {
+  if (x.empty()) return 0.0;
+  const auto [x_min, x_max] = std::minmax_element(x.begin(), x.end());
+  const auto [y_min, y_max] = std::minmax_element(y.begin(), y.end());
+  const double xc = 0.5 * (*x_min + *x_max), yc = 0.5 * (*y_min + *y_max);
+  std::size_t inside = 0, crushed = 0;
+  for (std::size_t i = 0; i < x.size(); ++i)
+    if (std::hypot(x[i] - xc, y[i] - yc) <= 2.0 * spacing) ++inside, crushed += damage[i] >= 0.5;
+  return inside ? double(crushed) / double(inside) : 0.0;
+}
+
+// The width between the half maxima either side of the peak of f(s), by linear interpolation;
+// 0 without a positive peak or when f stays above half of it to an end of the line.
+double half_maximum_width(std::span<const double> s, std::span<const double> f) {
+  const std::size_t peak = std::size_t(std::max_element(f.begin(), f.end()) - f.begin());
+  const double half = 0.5 * f[peak];
+  if (!(half > 0.0)) return 0.0;
+  auto crossing = [&](bool right) {  // where f falls to half from the peak, to the right or left
+    for (std::size_t k = peak; right ? k + 1 < f.size() : k > 0; right ? ++k : --k)
+      if (const std::size_t next = right ? k + 1 : k - 1; f[next] < half)
+        return s[k] + (f[k] - half) / (f[k] - f[next]) * (s[next] - s[k]);
+    return double(NAN);
+  };
+  const double width = crossing(true) - crossing(false);
+  return std::isfinite(width) ? width : 0.0;
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+StraightBand straight_band(std::span<const double> x, std::span<const double> y, std::span<const double> damage,
+                           const Strip& strip, std::size_t crushed, double spacing) {
+  StraightBand b;
+  b.beta_deg = strip.beta_deg;
+  b.angle_to_sigma1_deg = strip.beta_deg >= 0 ? 90.0 - strip.beta_deg : -90.0 - strip.beta_deg;
+  b.share = double(strip.particles.size()) / double(crushed);
+  b.offset = strip.offset;
+  b.width = band_fwhm(x, y, damage, strip, spacing);
+  return b;
+}
+
+}  // namespace
+
+std::vector<std::size_t> crushed_particles(std::span<const double> damage) {
+  std::vector<std::size_t> crushed;
+  for (std::size_t i = 0; i < damage.size(); ++i)
+    if (damage[i] >= 0.5) crushed.push_back(i);
+  return crushed;
+}
+
+Strip fullest_strip(std::span<const double> x, std::span<const double> y, std::span<const std::size_t> members,
+                    double width, const std::function<bool(int beta_deg)>& allowed) {
+  Strip best;
+  std::size_t best_count = 0;
+  double best_spread = INFINITY, best_lower = 0.0;
+  std::vector<double> s(members.size()), sum(members.size() + 1), sum2(members.size() + 1);
+  for (int degrees = -89; degrees <= 89; ++degrees) {
+    if (allowed && !allowed(degrees)) continue;
+    for (std::size_t k = 0; k < members.size(); ++k) s[k] = across(x[members[k]], y[members[k]], degrees);
+    std::sort(s.begin(), s.end());
+    for (std::size_t k = 0; k < s.size(); ++k) sum[k + 1] = sum[k] + s[k], sum2[k + 1] = sum2[k] + s[k] * s[k];
+    for (std::size_t lo = 0, hi = 0; lo < s.size(); ++lo) {  // windows [s_lo, s_lo + width]
+      while (hi < s.size() && s[hi] <= s[lo] + width) ++hi;
+      const std::size_t count = hi - lo;
+      const double mean = (sum[hi] - sum[lo]) / double(count);
+      const double spread = (sum2[hi] - sum2[lo]) / double(count) - mean * mean;
+      if (count > best_count || (count == best_count && spread < best_spread))
+        best_count = count, best_spread = spread, best_lower = s[lo], best.beta_deg = degrees, best.offset = mean;
+    }
+  }
+  if (best_count == 0) return {};
+  for (std::size_t i : members)
+    if (const double si = across(x[i], y[i], best.beta_deg); si >= best_lower && si <= best_lower + width)
+      best.particles.push_back(i);
+  return best;
+}
+
+double band_fwhm(std::span<const double> x, std::span<const double> y, std::span<const double> damage,
+                 const Strip& band, double spacing) {
+  if (band.particles.empty()) return 0.0;
+  const double c = std::cos(radians(band.beta_deg)), s = std::sin(radians(band.beta_deg));
+  std::vector<double> along(x.size()), normal(x.size()), band_along;  // band-aligned coordinates
+  for (std::size_t i = 0; i < x.size(); ++i) along[i] = c * x[i] + s * y[i], normal[i] = -s * x[i] + c * y[i];
+  for (std::size_t i : band.particles) band_along.push_back(along[i]);
+  std::sort(band_along.begin(), band_along.end());
+  std::vector<double> line;
+  for (double u = -16.0 * spacing; u <= 16.0 * spacing; u += 0.25 * spacing) line.push_back(band.offset + u);
+  std::vector<double> widths;
+  for (double quantile : {0.25, 0.5, 0.75}) {
+    const double t0 = band_along[std::size_t(quantile * double(band_along.size() - 1))];
+    const auto f = sample_vertical_line(along, normal, damage, spacing, t0, line);
+    if (const double w = half_maximum_width(line, f); w > 0.0) widths.push_back(w);
+  }
+  return widths.empty() ? 0.0 : median(widths);
+}
+
+ConjugateBands conjugate_bands(std::span<const double> x, std::span<const double> y, std::span<const double> damage,
+                               double spacing) {
+  ConjugateBands c;
+  const std::vector<std::size_t> crushed = crushed_particles(damage);
+  c.crushed_fraction = damage.empty() ? 0.0 : double(crushed.size()) / double(damage.size());
+  c.neck_crushed_fraction = neck_crushed_fraction(x, y, damage, spacing);
+  c.neck_intact = c.neck_crushed_fraction < 0.5;
+  if (c.crushed_fraction < 0.005) return c;
+  const double strip = 4.0 * spacing;
+  const Strip first = fullest_strip(x, y, crushed, strip);
+  const Strip second = fullest_strip(x, y, without(crushed, first.particles), strip, [&](int beta) {
+    const int apart = std::abs(beta - first.beta_deg);
+    return std::min(apart, 180 - apart) >= 15;  // directions, so β and β ± 180° are one
+  });
+  c.bands.push_back(straight_band(x, y, damage, first, crushed.size(), spacing));
+  if (4 * second.particles.size() >= first.particles.size())
+    c.bands.push_back(straight_band(x, y, damage, second, crushed.size(), spacing));
+  c.conjugate = c.bands.size() == 2 &&
+                c.bands[0].angle_to_sigma1_deg * c.bands[1].angle_to_sigma1_deg < 0.0 &&
+                std::abs(std::abs(c.bands[0].angle_to_sigma1_deg) - std::abs(c.bands[1].angle_to_sigma1_deg)) <= 10.0;
+  return c;
+}
+
+}  // namespace crushband::verification
