@@ -21,13 +21,14 @@ constexpr double band_width = 4.0 * delta;
 constexpr double x_centre = 0.05e-3, y_centre = 19.0e-3;
 
 struct Band {
-  double angle_to_sigma1_deg;  // > 0: upper end to the right
+  double angle_to_sigma1_deg;           // > 0: upper end to the right
   double x0 = x_centre, y0 = y_centre;  // a point of its centre line
+  double width = band_width;
 };
 
 bool inside(const Band& b, double x, double y) {
   const double t = b.angle_to_sigma1_deg * std::numbers::pi / 180.0;  // direction (sin t, cos t)
-  return std::abs(std::cos(t) * (x - b.x0) - std::sin(t) * (y - b.y0)) < 0.5 * band_width;
+  return std::abs(std::cos(t) * (x - b.x0) - std::sin(t) * (y - b.y0)) < 0.5 * b.width;
 }
 
 // The lattice of the specimen (particles at the centres of Δ cells), crushed inside the bands and,
@@ -79,6 +80,15 @@ TEST(BandAngles, SingleBandsAngleToSigma1AndWidthAreRecovered) {
     EXPECT_FALSE(c.conjugate);
     EXPECT_FALSE(c.neck_intact);  // the band runs through the centre
   }
+}
+
+// A band twice as wide as the strip is still one band, of its own width: its rest beside the
+// strip is removed with it rather than taken for a second band.
+TEST(BandAngles, ABandWiderThanTheStripIsOneBandOfItsWidth) {
+  const ConjugateBands c = bands_of({{-55.0, x_centre, y_centre, 2.0 * band_width}});
+  ASSERT_EQ(c.bands.size(), 1u);
+  EXPECT_NEAR(c.bands[0].angle_to_sigma1_deg, -55.0, 2.0);
+  EXPECT_NEAR(c.bands[0].width, 2.0 * band_width, 0.5 * delta);
 }
 
 TEST(BandAngles, CrossingPairsAreConjugateAndTheNeckIsCrushedOnlyWhereTheyCross) {

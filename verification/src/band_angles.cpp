@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <optional>
 
 #include "crushband/verification/band_width.hpp"
 
@@ -17,10 +18,13 @@ double across(double x, double y, int beta_deg) {
   return -std::sin(radians(beta_deg)) * x + std::cos(radians(beta_deg)) * y;
 }
 
-// The members not in `removed` (both in increasing order).
-std::vector<std::size_t> without(const std::vector<std::size_t>& members, const std::vector<std::size_t>& removed) {
+// The members farther than `half_width` from the line at `centre` along the normal of β.
+std::vector<std::size_t> outside_band(std::span<const double> x, std::span<const double> y,
+                                      const std::vector<std::size_t>& members, int beta_deg, double centre,
+                                      double half_width) {
   std::vector<std::size_t> rest;
-  std::set_difference(members.begin(), members.end(), removed.begin(), removed.end(), std::back_inserter(rest));
+  for (std::size_t i : members)
+    if (std::abs(across(x[i], y[i], beta_deg) - centre) > half_width) rest.push_back(i);
   return rest;
 }
 
@@ -37,20 +41,22 @@ double neck_crushed_fraction(std::span<const double> x, std::span<const double> 
   return inside ? double(crushed) / double(inside) : 0.0;
 }
 
-// The width between the half maxima either side of the peak of f(s), by linear interpolation;
-// 0 without a positive peak or when f stays above half of it to an end of the line.
-double half_maximum_width(std::span<const double> s, std::span<const double> f) {
+// The width between the half maxima either side of the peak of f(s), by linear interpolation,
+// and their midpoint; nothing without a positive peak or when f stays above half of it to an
+// end of the line.
+std::optional<BandProfile> half_maximum_section(std::span<const double> s, std::span<const double> f) {
   const std::size_t peak = std::size_t(std::max_element(f.begin(), f.end()) - f.begin());
   const double half = 0.5 * f[peak];
-  if (!(half > 0.0)) return 0.0;
+  if (!(half > 0.0)) return std::nullopt;
   auto crossing = [&](bool right) {  // where f falls to half from the peak, to the right or left
     for (std::size_t k = peak; right ? k + 1 < f.size() : k > 0; right ? ++k : --k)
       if (const std::size_t next = right ? k + 1 : k - 1; f[next] < half)
         return s[k] + (f[k] - half) / (f[k] - f[next]) * (s[next] - s[k]);
     return double(NAN);
   };
-  const double width = crossing(true) - crossing(false);
-  return std::isfinite(width) ? width : 0.0;
+  const double upper = crossing(true), lower = crossing(false);
+  if (!std::isfinite(upper - lower)) return std::nullopt;
+  return BandProfile{upper - lower, 0.5 * (upper + lower)};
 }
 
 double median(std::vector<double> v) {
@@ -59,14 +65,31 @@ double median(std::vector<double> v) {
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
-StraightBand straight_band(std::span<const double> x, std::span<const double> y, std::span<const double> damage,
-                           const Strip& strip, std::size_t crushed, double spacing) {
+struct FoundBand {
+  Strip strip;
+  BandProfile profile;
+};
+
+// The fullest strip of the members, 4Δ wide, or as wide as the band plus Δ when its FWHM exceeds
+// 4Δ + Δ: a narrow strip laid diagonally across a wide band holds more than one along it.
+FoundBand find_band(std::span<const double> x, std::span<const double> y, std::span<const double> damage,
+                    std::span<const std::size_t> members, double spacing) {
+  FoundBand b{fullest_strip(x, y, members, 4.0 * spacing), {}};
+  b.profile = band_profile(x, y, damage, b.strip, spacing);
+  if (b.profile.width > 5.0 * spacing) {
+    b.strip = fullest_strip(x, y, members, b.profile.width + spacing);
+    b.profile = band_profile(x, y, damage, b.strip, spacing);
+  }
+  return b;
+}
+
+StraightBand straight_band(const FoundBand& found, std::size_t crushed) {
   StraightBand b;
-  b.beta_deg = strip.beta_deg;
-  b.angle_to_sigma1_deg = strip.beta_deg >= 0 ? 90.0 - strip.beta_deg : -90.0 - strip.beta_deg;
-  b.share = double(strip.particles.size()) / double(crushed);
-  b.offset = strip.offset;
-  b.width = band_fwhm(x, y, damage, strip, spacing);
+  b.beta_deg = found.strip.beta_deg;
+  b.angle_to_sigma1_deg = b.beta_deg >= 0 ? 90.0 - b.beta_deg : -90.0 - b.beta_deg;
+  b.share = double(found.strip.particles.size()) / double(crushed);
+  b.offset = found.strip.offset;
+  b.width = found.profile.width;
   return b;
 }
 
@@ -80,13 +103,12 @@ std::vector<std::size_t> crushed_particles(std::span<const double> damage) {
 }
 
 Strip fullest_strip(std::span<const double> x, std::span<const double> y, std::span<const std::size_t> members,
-                    double width, const std::function<bool(int beta_deg)>& allowed) {
+                    double width) {
   Strip best;
   std::size_t best_count = 0;
   double best_spread = INFINITY, best_lower = 0.0;
   std::vector<double> s(members.size()), sum(members.size() + 1), sum2(members.size() + 1);
   for (int degrees = -89; degrees <= 89; ++degrees) {
-    if (allowed && !allowed(degrees)) continue;
     for (std::size_t k = 0; k < members.size(); ++k) s[k] = across(x[members[k]], y[members[k]], degrees);
     std::sort(s.begin(), s.end());
     for (std::size_t k = 0; k < s.size(); ++k) sum[k + 1] = sum[k] + s[k], sum2[k + 1] = sum2[k] + s[k] * s[k];
@@ -106,9 +128,9 @@ Strip fullest_strip(std::span<const double> x, std::span<const double> y, std::s
   return best;
 }
 
-double band_fwhm(std::span<const double> x, std::span<const double> y, std::span<const double> damage,
-                 const Strip& band, double spacing) {
-  if (band.particles.empty()) return 0.0;
+BandProfile band_profile(std::span<const double> x, std::span<const double> y, std::span<const double> damage,
+                         const Strip& band, double spacing) {
+  if (band.particles.empty()) return {};
   const double c = std::cos(radians(band.beta_deg)), s = std::sin(radians(band.beta_deg));
   std::vector<double> along(x.size()), normal(x.size()), band_along;  // band-aligned coordinates
   for (std::size_t i = 0; i < x.size(); ++i) along[i] = c * x[i] + s * y[i], normal[i] = -s * x[i] + c * y[i];
@@ -116,13 +138,15 @@ double band_fwhm(std::span<const double> x, std::span<const double> y, std::span
   std::sort(band_along.begin(), band_along.end());
   std::vector<double> line;
   for (double u = -16.0 * spacing; u <= 16.0 * spacing; u += 0.25 * spacing) line.push_back(band.offset + u);
-  std::vector<double> widths;
+  std::vector<double> widths, centres;
   for (double quantile : {0.25, 0.5, 0.75}) {
     const double t0 = band_along[std::size_t(quantile * double(band_along.size() - 1))];
     const auto f = sample_vertical_line(along, normal, damage, spacing, t0, line);
-    if (const double w = half_maximum_width(line, f); w > 0.0) widths.push_back(w);
+    if (const auto section = half_maximum_section(line, f))
+      widths.push_back(section->width), centres.push_back(section->centre);
   }
-  return widths.empty() ? 0.0 : median(widths);
+  if (widths.empty()) return {};
+  return {median(widths), median(centres)};
 }
 
 ConjugateBands conjugate_bands(std::span<const double> x, std::span<const double> y, std::span<const double> damage,
@@ -133,15 +157,15 @@ ConjugateBands conjugate_bands(std::span<const double> x, std::span<const double
   c.neck_crushed_fraction = neck_crushed_fraction(x, y, damage, spacing);
   c.neck_intact = c.neck_crushed_fraction < 0.5;
   if (c.crushed_fraction < 0.005) return c;
-  const double strip = 4.0 * spacing;
-  const Strip first = fullest_strip(x, y, crushed, strip);
-  const Strip second = fullest_strip(x, y, without(crushed, first.particles), strip, [&](int beta) {
-    const int apart = std::abs(beta - first.beta_deg);
-    return std::min(apart, 180 - apart) >= 15;  // directions, so β and β ± 180° are one
-  });
-  c.bands.push_back(straight_band(x, y, damage, first, crushed.size(), spacing));
-  if (4 * second.particles.size() >= first.particles.size())
-    c.bands.push_back(straight_band(x, y, damage, second, crushed.size(), spacing));
+  const FoundBand first = find_band(x, y, damage, crushed, spacing);
+  // The whole crushed zone of the first band goes, so that the rest of it is no second band.
+  const double centre = first.profile.width > 0.0 ? first.profile.centre : first.strip.offset;
+  const double half_zone = 0.5 * std::max(first.profile.width, 4.0 * spacing) + spacing;
+  const FoundBand second =
+      find_band(x, y, damage, outside_band(x, y, crushed, first.strip.beta_deg, centre, half_zone), spacing);
+  c.bands.push_back(straight_band(first, crushed.size()));
+  if (4 * second.strip.particles.size() >= first.strip.particles.size())
+    c.bands.push_back(straight_band(second, crushed.size()));
   c.conjugate = c.bands.size() == 2 &&
                 c.bands[0].angle_to_sigma1_deg * c.bands[1].angle_to_sigma1_deg < 0.0 &&
                 std::abs(std::abs(c.bands[0].angle_to_sigma1_deg) - std::abs(c.bands[1].angle_to_sigma1_deg)) <= 10.0;
