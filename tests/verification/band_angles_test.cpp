@@ -104,8 +104,9 @@ TEST(BandAngles, CrossingPairsAreConjugateAndTheNeckIsCrushedOnlyWhereTheyCross)
   for (const StraightBand& b : x.bands) EXPECT_NEAR(b.width, band_width, 0.5 * delta);
 }
 
-// 3 % of the other particles crushed at random: a strip of 4Δ through them holds ~10 particles
-// against ~230 of a band, far under the quarter a second band needs, and cannot outweigh a band.
+// 3 % of the other particles crushed at random: on average a 4Δ strip through them holds ~8 of
+// them against ~230 of a band; the fullest of all angles and offsets holds under a tenth of a
+// band's count (found by lowering the threshold), under the quarter a second band needs.
 TEST(BandAngles, ScatteredCrushedParticlesMoveNeitherAnglesNorFlags) {
   const ConjugateBands single = bands_of({{-55.0}}, 0.03);
   ASSERT_EQ(single.bands.size(), 1u);

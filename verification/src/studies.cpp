@@ -4,7 +4,6 @@
 #include <cmath>
 #include <fstream>
 #include <functional>
-#include <numbers>
 #include <sstream>
 
 #include "crushband/fem/gradient_damage.hpp"
