@@ -2,6 +2,7 @@
 add_library(sph
   src/specimen.cpp
   src/solver.cpp
+  src/checkpoint.cpp
   src/run.cpp)
 add_library(crushband::sph ALIAS sph)
 crushband_package_library(sph)

@@ -1,11 +1,12 @@
 #include "crushband/sph/solver.hpp"
 
 #include <algorithm>
+#include <array>
+#include <chrono>
 #include <cmath>
+#include <functional>
 #include <sstream>
 
-#include "crushband/io/errors.hpp"
-#include "crushband/io/hdf5.hpp"
 #include "crushband/material/damage.hpp"
 #include "crushband/material/energy.hpp"
 #include "crushband/scene/input.hpp"
@@ -50,30 +51,49 @@ std::string where(long step, int i, const Eigen::Vector2d& x) {
   return s.str();
 }
 
-constexpr int state_size = 5 * 9 + 7;
+// The pair terms of the step (docs/model.md §3), for x_ij = x_i − x_j, v_ij = v_i − v_j, g = ∇_iW_ij.
 
-void pack(const material::State& s, double* out) {
-  for (const Tensor2* t : {&s.strain, &s.elastic_strain, &s.plastic_strain, &s.stress, &s.initial_elastic_strain}) {
-    std::copy(t->data(), t->data() + 9, out);
-    out += 9;
-  }
-  const double scalars[7] = {s.kappa, s.damage, s.pc, s.plastic_volumetric_strain, s.accumulated_plastic_strain,
-                             double(s.plastic), double(s.damage_growing)};
-  std::copy(scalars, scalars + 7, out);
+// Eq. 28, one pair of L_i = Σ_j V_j (v_j − v_i) ⊗ ∇_iW_ij, added to L (with x for v: the moment
+// Σ_j V_j (x_j − x_i) ⊗ ∇_iW_ij of the kernel correction). Accumulated in place, as Eigen's outer
+// product update, so the sum keeps its rounding.
+inline void add_velocity_gradient_term(Eigen::Matrix2d& L, double Vj, const Eigen::Vector2d& vij,
+                                       const Eigen::Vector2d& g) {
+  L.noalias() -= (Vj * vij) * g.transpose();
 }
 
-void unpack(const double* in, material::State& s) {
-  for (Tensor2* t : {&s.strain, &s.elastic_strain, &s.plastic_strain, &s.stress, &s.initial_elastic_strain}) {
-    std::copy(in, in + 9, t->data());
-    in += 9;
+// Eq. 29 with the sign of docs/model.md §3, one pair of ρ̇_i = Σ_j m_j v_ij·∇_iW_ij.
+inline double continuity_term(double mj, const Eigen::Vector2d& vij, const Eigen::Vector2d& g) {
+  return mj * vij.dot(g);
+}
+
+// (σ − σ_c·1)/ρ², in-plane: a particle's part of the confined stress pair (Eq. 30 with Eq. 41).
+inline Eigen::Matrix2d confined_stress_over_rho2(const Tensor2& stress, double sigma_c, double rho) {
+  return (in_plane(stress) - sigma_c * Eigen::Matrix2d::Identity()) / (rho * rho);
+}
+
+struct Viscosity {
+  double alpha, beta, c, h;  // α_π, β_π, the wave speed c_s, the smoothing length h
+};
+
+// Monaghan's Π_ij = (−α_π c_s μ + β_π μ²)/ρ̄_ij, μ = h v_ij·x_ij/(|x_ij|² + 0.01h²), only between
+// approaching particles (v_ij·x_ij < 0), so it can only remove kinetic energy.
+inline double artificial_viscosity(const Viscosity& m, const Eigen::Vector2d& vij, const Eigen::Vector2d& xij,
+                                   double rho_i, double rho_j) {
+  const double approach = vij.dot(xij);
+  if (approach < 0.0) {
+    const double mu = m.h * approach / (xij.squaredNorm() + 0.01 * m.h * m.h);
+    return (-m.alpha * m.c * mu + m.beta * mu * mu) / (0.5 * (rho_i + rho_j));
   }
-  s.kappa = in[0];
-  s.damage = in[1];
-  s.pc = in[2];
-  s.plastic_volumetric_strain = in[3];
-  s.accumulated_plastic_strain = in[4];
-  s.plastic = in[5] != 0.0;
-  s.damage_growing = in[6] != 0.0;
+  return 0.0;
+}
+
+// Eq. 30 with Eq. 41, one pair of a_i: m_j [(σ_i − σ_c1)/ρ_i² + (σ_j − σ_c1)/ρ_j² − Π_ij·1]·∇_iW_ij,
+// with A = (σ − σ_c1)/ρ².
+inline Eigen::Vector2d pair_acceleration(double mj, const Eigen::Matrix2d& Ai, const Eigen::Matrix2d& Aj,
+                                         double pi_ij, const Eigen::Vector2d& g) {
+  Eigen::Vector2d f = -pi_ij * g;
+  f.noalias() += (Ai + Aj) * g;
+  return f * mj;
 }
 
 }  // namespace
@@ -119,7 +139,7 @@ Solver::Solver(const scene::Scene& s, Specimen specimen)
   for (auto* v : {&top_force_, &bottom_force_, &internal_power_, &viscous_power_, &plastic_dissipated_,
                   &damage_dissipated_, &confinement_plastic_})
     v->assign(std::size_t(domain), 0.0);
-  update_neighbours();
+  cache_kernel();
 }
 
 long Solver::steps_to_finish() const {
@@ -128,17 +148,52 @@ long Solver::steps_to_finish() const {
   return std::max(0L, long(std::ceil(remaining / (-platen_velocity_ * dt_))));
 }
 
-void Solver::step() {
-  update_neighbours();
-  extrapolate_to_dummies();
-  velocity_gradient_and_continuity();
-  update_material();
-  momentum();
-  integrate();
+// The timers' names, in the order of Solver::Phase.
+constexpr std::array<const char*, 12> phase_names = {
+    "neighbour list", "kernel cache",    "dummy particles", "velocity gradient", "strain increment",
+    "nonlocal average", "material update", "momentum",       "integration",       "platens",
+    "stability check",  "energies and clock"};
+
+template <class Work>
+void Solver::timed(Phase phase, Work work) {
+  std::invoke(work, *this);
+  const auto now = std::chrono::steady_clock::now();
+  phase_seconds_[std::size_t(phase)] += std::chrono::duration<double>(now - phase_end_).count();
+  phase_end_ = now;
 }
 
-void Solver::update_neighbours() {
+// One step of docs/model.md §3, phase by phase. Each phase is timed from the end of the previous
+// one, so the timers tile the step.
+void Solver::step() {
+  phase_end_ = std::chrono::steady_clock::now();
+  timed(Phase::neighbour_list, &Solver::update_neighbour_list);
+  timed(Phase::kernel_cache, &Solver::cache_kernel);
+  timed(Phase::dummy_particles, &Solver::extrapolate_to_dummies);
+  timed(Phase::velocity_gradient, &Solver::velocity_gradient_and_continuity);
+  timed(Phase::strain_increment, &Solver::increment_strain);
+  timed(Phase::nonlocal_average, &Solver::nonlocal_average);
+  timed(Phase::material_update, &Solver::update_material);
+  timed(Phase::momentum, &Solver::momentum);
+  timed(Phase::integration, &Solver::integrate);
+  timed(Phase::platens, &Solver::move_platens);
+  timed(Phase::stability_check, &Solver::check_stability);
+  timed(Phase::energies_and_clock, &Solver::add_up_energies_and_advance);
+}
+
+std::vector<PhaseTime> Solver::phase_times() const {
+  static_assert(phase_names.size() == std::size_t(Phase::count));
+  std::vector<PhaseTime> times;
+  for (std::size_t k = 0; k < phase_seconds_.size(); ++k) times.push_back({phase_names[k], phase_seconds_[k]});
+  return times;
+}
+
+// Rebuilt only when a particle has moved more than half the skin since the last build.
+void Solver::update_neighbour_list() {
   if (neighbours_.max_displacement(p_.x) > 0.5 * skin_) neighbours_.build(p_.x, kernel_.support() + skin_);
+}
+
+// W_ij and ∇_iW_ij of every pair, and the volumes V_i = m_i/ρ_i, shared by the phases of the step.
+void Solver::cache_kernel() {
   neighbours_.evaluate_kernel(p_.x, kernel_);
   for (std::size_t i = 0; i < volume_.size(); ++i) volume_[i] = p_.mass[i] / p_.rho[i];
 }
@@ -155,7 +210,7 @@ void Solver::extrapolate_to_dummies() {
     Tensor2 stress = Tensor2::Zero();
     neighbours_.for_each_pair(i, [&](int j, double wij, const auto&) {
       if (j >= domain) return;
-      const double w = wij * volume_[j];
+      const double w = wij * volume_[j];  // the Shepard weight W_ij V_j
       weight += w;
       stress += w * p_.stress[j];
       vx += w * p_.v(0, j);
@@ -166,8 +221,8 @@ void Solver::extrapolate_to_dummies() {
   }
 }
 
-// L_i = Σ_j V_j (v_j − v_i) ⊗ ∇_iW_ij (Eq. 28), optionally times the inverse of
-// Σ_j V_j (x_j − x_i) ⊗ ∇_iW_ij; ρ̇_i = Σ_j m_j (v_i − v_j)·∇_iW_ij (Eq. 29, sign of docs/model.md §3).
+// L_i (Eq. 28), optionally times the inverse of Σ_j V_j (x_j − x_i) ⊗ ∇_iW_ij, and ρ̇_i (Eq. 29),
+// in one pass over the pairs.
 void Solver::velocity_gradient_and_continuity() {
   const int domain = int(p_.domain);
   const bool correct = scene_.sph->kernel_correction;
@@ -177,19 +232,19 @@ void Solver::velocity_gradient_and_continuity() {
     double drho = 0.0;
     neighbours_.for_each_pair(i, [&](int j, double, const auto& g) {
       const Eigen::Vector2d vij = p_.v.col(i) - p_.v.col(j);
-      L.noalias() -= (volume_[j] * vij) * g.transpose();
-      if (correct) moment.noalias() -= (volume_[j] * (p_.x.col(i) - p_.x.col(j))) * g.transpose();
-      drho += p_.mass[j] * vij.dot(g);
+      add_velocity_gradient_term(L, volume_[j], vij, g);
+      if (correct) add_velocity_gradient_term(moment, volume_[j], p_.x.col(i) - p_.x.col(j), g);
+      drho += continuity_term(p_.mass[j], vij, g);
     });
     p_.velocity_gradient[i] = correct ? Eigen::Matrix2d(L * moment.inverse()) : L;
     p_.drho[i] = drho;
   }
 }
 
-void Solver::update_material() {
+// The stored strains and the stress rotated objectively, the strain of the step's end sym(L)Δt
+// beyond them, and with damage the local ε_eq it gives (one pass: the loop is memory-bound).
+void Solver::increment_strain() {
   const int domain = int(p_.domain);
-  const double sigma_c = scene_.loading.confining;
-  const Tensor2 confinement = sigma_c * Tensor2::Identity();
 #pragma omp parallel for schedule(static)
   for (int i = 0; i < domain; ++i) {
     const Eigen::Matrix2d& L = p_.velocity_gradient[i];
@@ -199,8 +254,35 @@ void Solver::update_material() {
     strain_new_[i] = s.strain + embed(0.5 * (L + L.transpose()) * dt_);
     if (options_.damage) p_.equivalent_strain[i] = material::local_equivalent_strain(parameters_, options_, s, strain_new_[i]);
   }
-  if (options_.damage) nonlocal_equivalent_strain();
+}
 
+// ε̄_eq by Eq. 31 (integral, normalised or raw), Eq. 33 (gradient, l²·Morris Laplacian), or
+// local; only with damage (without, ε̄_eq stays 0).
+void Solver::nonlocal_average() {
+  if (!options_.damage) return;
+  const int domain = int(p_.domain);
+  const std::span<const double> eq(p_.equivalent_strain);
+  switch (scene_.model.damage.model) {
+    case scene::NonlocalModel::integral:
+      integral_average<2>(kernel_, neighbours_, domain, volume_, eq, scene_.model.damage.normalise,
+                          p_.nonlocal_strain);
+      break;
+    case scene::NonlocalModel::gradient:
+      morris_laplacian<2>(neighbours_, p_.x, domain, volume_, eq, p_.nonlocal_strain);
+      for (int i = 0; i < domain; ++i) p_.nonlocal_strain[i] = eq[i] + gradient_length2_ * p_.nonlocal_strain[i];
+      break;
+    case scene::NonlocalModel::local:
+    case scene::NonlocalModel::none:
+      std::copy(eq.begin(), eq.end(), p_.nonlocal_strain.begin());
+      break;
+  }
+}
+
+// docs/model.md §2 at every specimen particle, with the step's stress power and dissipations.
+void Solver::update_material() {
+  const int domain = int(p_.domain);
+  const double sigma_c = scene_.loading.confining;
+  const Tensor2 confinement = sigma_c * Tensor2::Identity();
   int failed = domain;
   material::UpdateStatus failure = material::UpdateStatus::ok;
 #pragma omp parallel for schedule(static)
@@ -232,55 +314,24 @@ void Solver::update_material() {
                            : "return mapping did not converge"));
 }
 
-// Eq. 31 (integral, normalised or raw), Eq. 33 (gradient, l²·Morris Laplacian), or local.
-void Solver::nonlocal_equivalent_strain() {
-  const int domain = int(p_.domain);
-  const std::span<const double> eq(p_.equivalent_strain);
-  switch (scene_.model.damage.model) {
-    case scene::NonlocalModel::integral:
-      integral_average<2>(kernel_, neighbours_, domain, volume_, eq, scene_.model.damage.normalise,
-                          p_.nonlocal_strain);
-      break;
-    case scene::NonlocalModel::gradient:
-      morris_laplacian<2>(neighbours_, p_.x, domain, volume_, eq, p_.nonlocal_strain);
-      for (int i = 0; i < domain; ++i) p_.nonlocal_strain[i] = eq[i] + gradient_length2_ * p_.nonlocal_strain[i];
-      break;
-    case scene::NonlocalModel::local:
-    case scene::NonlocalModel::none:
-      std::copy(eq.begin(), eq.end(), p_.nonlocal_strain.begin());
-      break;
-  }
-}
-
-// Eq. 30 with flexible confinement in the form that keeps σ = σ_c·1 at rest (docs/model.md §3):
-// a_i = Σ_j m_j [(σ_i − σ_c1)/ρ_i² + (σ_j − σ_c1)/ρ_j² − Π_ij 1]·∇_iW_ij, over domain and dummies.
+// a_i = Σ_j (stress pair − viscosity) over domain and dummies (docs/model.md §3), the platens'
+// forces on the specimen and the power of the viscosity.
 void Solver::momentum() {
-  const int domain = int(p_.domain);
-  const double sigma_c = scene_.loading.confining, h = kernel_.h(), c = wave_speed_;
-  const double alpha = scene_.sph->viscosity_alpha, beta = scene_.sph->viscosity_beta;
-  const int n = int(p_.x.cols());
+  const int domain = int(p_.domain), n = int(p_.x.cols());
+  const double sigma_c = scene_.loading.confining;
+  const Viscosity viscosity{scene_.sph->viscosity_alpha, scene_.sph->viscosity_beta, wave_speed_, kernel_.h()};
 #pragma omp parallel for schedule(static)
-  for (int k = 0; k < n; ++k)
-    excess_[k] = (in_plane(p_.stress[k]) - sigma_c * Eigen::Matrix2d::Identity()) / (p_.rho[k] * p_.rho[k]);
+  for (int k = 0; k < n; ++k) excess_[k] = confined_stress_over_rho2(p_.stress[k], sigma_c, p_.rho[k]);
 #pragma omp parallel for schedule(static)
   for (int i = 0; i < domain; ++i) {
-    const Eigen::Matrix2d& Ai = excess_[i];
     Eigen::Vector2d a = Eigen::Vector2d::Zero(), a_viscous = Eigen::Vector2d::Zero();
     double top = 0.0, bottom = 0.0;
     neighbours_.for_each_pair(i, [&](int j, double, const auto& g) {
-      const Eigen::Vector2d xij = p_.x.col(i) - p_.x.col(j);
-      const double approach = (p_.v.col(i) - p_.v.col(j)).dot(xij);
-      // Monaghan: only between approaching particles, so it can only remove kinetic energy.
-      double viscosity = 0.0;
-      if (approach < 0.0) {
-        const double mu = h * approach / (xij.squaredNorm() + 0.01 * h * h);
-        viscosity = (-alpha * c * mu + beta * mu * mu) / (0.5 * (p_.rho[i] + p_.rho[j]));
-      }
-      Eigen::Vector2d f = -viscosity * g;
-      f.noalias() += (Ai + excess_[j]) * g;
-      f *= p_.mass[j];
+      const double pi_ij = artificial_viscosity(viscosity, p_.v.col(i) - p_.v.col(j), p_.x.col(i) - p_.x.col(j),
+                                                p_.rho[i], p_.rho[j]);
+      const Eigen::Vector2d f = pair_acceleration(p_.mass[j], excess_[i], excess_[j], pi_ij, g);
       a += f;
-      a_viscous -= p_.mass[j] * viscosity * g;
+      a_viscous -= p_.mass[j] * pi_ij * g;
       if (p_.kind[j] == ParticleKind::top_platen) top += p_.mass[i] * f.y();
       if (p_.kind[j] == ParticleKind::bottom_platen) bottom += p_.mass[i] * f.y();
     });
@@ -291,31 +342,46 @@ void Solver::momentum() {
   }
 }
 
-// Symplectic Euler (docs/model.md §3): v, then x, then ρ; the dummies move with their platen.
+// Symplectic Euler (docs/model.md §3): v, then x, then ρ, of the specimen.
 void Solver::integrate() {
-  const int n = int(p_.x.cols()), domain = int(p_.domain);
+  const int domain = int(p_.domain);
 #pragma omp parallel for schedule(static)
   for (int i = 0; i < domain; ++i) {
     p_.v.col(i) += dt_ * p_.a.col(i);
     p_.x.col(i) += dt_ * p_.v.col(i);
     p_.rho[i] += dt_ * p_.drho[i];
   }
-  for (int i = domain; i < n; ++i) p_.x.col(i) += dt_ * p_.v.col(i);
-  double top = 0.0, internal = 0.0, viscous = 0.0, plastic = 0.0, damage = 0.0, confinement = 0.0;
+}
+
+// The dummies move with their platen's velocity (set by extrapolate_to_dummies).
+void Solver::move_platens() {
+  for (int i = int(p_.domain); i < int(p_.x.cols()); ++i) p_.x.col(i) += dt_ * p_.v.col(i);
+}
+
+// The first specimen particle with a non-finite velocity, position or density, or outside the
+// domain (the specimen's width beyond each side, half its height beyond each platen), stops the run.
+void Solver::check_stability() const {
   const double height = specimen_.height;
-  for (int i = 0; i < domain; ++i) {
+  for (int i = 0; i < int(p_.domain); ++i) {
+    const Eigen::Vector2d x = p_.x.col(i);
+    if (!p_.v.col(i).allFinite() || !x.allFinite() || !std::isfinite(p_.rho[i]))
+      throw Instability(where(step_, i, x) + "non-finite velocity, position or density");
+    if (std::abs(x.x()) > specimen_.width || x.y() < -0.5 * height || x.y() > 1.5 * height)
+      throw Instability(where(step_, i, x) + "left the domain");
+  }
+}
+
+// The step's works and dissipations summed in particle order (deterministic with threads), then
+// the platen's strain, the time and the step count advance.
+void Solver::add_up_energies_and_advance() {
+  double top = 0.0, internal = 0.0, viscous = 0.0, plastic = 0.0, damage = 0.0, confinement = 0.0;
+  for (int i = 0; i < int(p_.domain); ++i) {
     top += top_force_[i];
     internal += internal_power_[i];
     viscous += viscous_power_[i];
     plastic += plastic_dissipated_[i];
     damage += damage_dissipated_[i];
     confinement += confinement_plastic_[i];
-    const Eigen::Vector2d x = p_.x.col(i);
-    if (!p_.v.col(i).allFinite() || !x.allFinite() || !std::isfinite(p_.rho[i]))
-      throw Instability(where(step_, i, x) + "non-finite velocity, position or density");
-    // The domain: the specimen's width beyond each side, half its height beyond each platen.
-    if (std::abs(x.x()) > specimen_.width || x.y() < -0.5 * height || x.y() > 1.5 * height)
-      throw Instability(where(step_, i, x) + "left the domain");
   }
   external_work_ += top * platen_velocity_ * dt_;
   internal_work_ += internal;
@@ -323,7 +389,7 @@ void Solver::integrate() {
   plastic_dissipation_ += plastic;
   damage_dissipation_ += damage;
   confinement_plastic_work_ += confinement;
-  axial_strain_ -= platen_velocity_ * dt_ / height;
+  axial_strain_ -= platen_velocity_ * dt_ / specimen_.height;
   time_ += dt_;
   ++step_;
 }
@@ -381,80 +447,6 @@ double Solver::gradient_checkerboard_factor() const {
     smallest = std::min(smallest, 1.0 + gradient_length2_ * lambda);
   }
   return smallest;
-}
-
-void Solver::write_checkpoint(const std::filesystem::path& file) const {
-  const std::filesystem::path tmp = file.string() + ".tmp";
-  {
-    io::Hdf5File h5(tmp, io::Hdf5File::Mode::create);
-    const std::size_t n = std::size_t(p_.x.cols()), domain = std::size_t(p_.domain);
-    h5.write_attribute("/", "scene", scene_.text);
-    h5.write("/position", {p_.x.data(), 2 * n}, {n, 2});
-    h5.write("/velocity", {p_.v.data(), 2 * n}, {n, 2});
-    h5.write("/density", p_.rho, {n});
-    h5.write("/neighbours_built_at", {neighbours_.built_at().data(), 2 * n}, {n, 2});
-    std::vector<double> states(domain * state_size);
-    for (std::size_t i = 0; i < domain; ++i) pack(p_.state[i], &states[i * state_size]);
-    h5.write("/material_state", states, {domain, std::size_t(state_size)});
-    h5.write("/top_force", top_force_, {domain});
-    h5.write("/bottom_force", bottom_force_, {domain});
-    const double scalars[] = {double(step_),        time_,          axial_strain_,        platen_velocity_,
-                              external_work_,       internal_work_, viscous_work_,        plastic_dissipation_,
-                              damage_dissipation_, confinement_plastic_work_};
-    h5.write("/scalars", scalars, {std::size(scalars)});
-    h5.close();  // a write refused here must not become the checkpoint
-  }
-  std::filesystem::rename(tmp, file);
-}
-
-void Solver::read_checkpoint(const std::filesystem::path& file) {
-  try {
-    restore_checkpoint(file);
-  } catch (const io::FormatError& e) {
-    throw io::FormatError(std::string("corrupted checkpoint: ") + e.what() + "; the run cannot be continued from it");
-  }
-}
-
-void Solver::restore_checkpoint(const std::filesystem::path& file) {
-  io::Hdf5File h5(file, io::Hdf5File::Mode::read);
-  if (h5.read_attribute("/", "scene") != scene_.text)
-    throw io::FormatError(file.string() + ": was written for another scene");
-  const std::size_t n = std::size_t(p_.x.cols()), domain = std::size_t(p_.domain);
-  auto read = [&](const std::string& name, std::size_t size) {
-    std::vector<double> v = h5.read(name);
-    if (v.size() != size) throw io::FormatError(file.string() + ": " + name + " has the wrong size");
-    if (!std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); }))
-      throw io::FormatError(file.string() + ": " + name + " holds a value that is not finite");
-    return v;
-  };
-  const auto x = read("/position", 2 * n), v = read("/velocity", 2 * n), built = read("/neighbours_built_at", 2 * n);
-  const auto states = read("/material_state", domain * state_size);
-  const auto top = read("/top_force", domain), bottom = read("/bottom_force", domain);
-  const auto density = read("/density", n), s = read("/scalars", 10);
-  // Everything is read and checked before the solver changes, so a bad file leaves it as it was.
-  std::copy(x.begin(), x.end(), p_.x.data());
-  std::copy(v.begin(), v.end(), p_.v.data());
-  p_.rho = density;
-  Positions<2> at(2, Eigen::Index(n));
-  std::copy(built.begin(), built.end(), at.data());
-  neighbours_.build(at, kernel_.support() + skin_);
-  update_neighbours();
-  for (std::size_t i = 0; i < domain; ++i) {
-    unpack(&states[i * state_size], p_.state[i]);
-    p_.stress[i] = p_.state[i].stress;
-  }
-  top_force_ = top;
-  bottom_force_ = bottom;
-  step_ = long(s[0]);
-  time_ = s[1];
-  axial_strain_ = s[2];
-  platen_velocity_ = s[3];
-  external_work_ = s[4];
-  internal_work_ = s[5];
-  viscous_work_ = s[6];
-  plastic_dissipation_ = s[7];
-  damage_dissipation_ = s[8];
-  confinement_plastic_work_ = s[9];
 }
 
 }  // namespace crushband::sph

@@ -3,8 +3,11 @@
 // the phases of docs/model.md §3 in order. Particle data are kept as one array per quantity, domain
 // particles first, then the dummy platen particles. Per metre of out-of-plane thickness.
 #include <Eigen/Core>
+#include <array>
+#include <chrono>
 #include <filesystem>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "crushband/material/material_point.hpp"
@@ -31,6 +34,12 @@ struct Particles {
   std::vector<material::State> state;              // domain
   std::vector<double> equivalent_strain;           // domain: local ε_eq of this step
   std::vector<double> nonlocal_strain;             // domain: ε̄_eq of this step
+};
+
+// The wall time one phase of step() has taken, summed over the steps (Solver::phase_times).
+struct PhaseTime {
+  std::string name;
+  double seconds = 0.0;
 };
 
 // One row of the force curve (per metre of thickness; forces tension positive).
@@ -84,6 +93,10 @@ class Solver {
   // −2.9/Δ² at k_h = 1.5): the smallest over the domain. Below 0 the step flips particle noise,
   // below −1 it amplifies it (the verification's stability suite). 1 for other models.
   double gradient_checkerboard_factor() const;
+  // Wall time by phase of step(), in its order, since construction or reset_phase_times (not in a
+  // checkpoint). The phases tile each step, so their sum is the time spent in step().
+  std::vector<PhaseTime> phase_times() const;
+  void reset_phase_times() { phase_seconds_.fill(0.0); }
 
   // Everything that determines the continuation, so a resumed run matches an uninterrupted one.
   void write_checkpoint(const std::filesystem::path& file) const;
@@ -92,14 +105,28 @@ class Solver {
   void read_checkpoint(const std::filesystem::path& file);
 
  private:
-  void restore_checkpoint(const std::filesystem::path& file);
-  void update_neighbours();
+  // The phases of one step (docs/model.md §3), in step()'s order; phase_names in solver.cpp.
+  enum class Phase {
+    neighbour_list, kernel_cache, dummy_particles, velocity_gradient, strain_increment, nonlocal_average,
+    material_update, momentum, integration, platens, stability_check, energies_and_clock, count
+  };
+  // Runs one phase (a member function) and adds the wall time since the previous one ended to its timer.
+  template <class Work>
+  void timed(Phase phase, Work work);
+  void update_neighbour_list();
+  void cache_kernel();
   void extrapolate_to_dummies();
   void velocity_gradient_and_continuity();
+  void increment_strain();
+  void nonlocal_average();
   void update_material();
-  void nonlocal_equivalent_strain();
   void momentum();
   void integrate();
+  void move_platens();
+  void check_stability() const;
+  void add_up_energies_and_advance();
+
+  void restore_checkpoint(const std::filesystem::path& file);
   double stored_energy(const material::State& s) const;  // per unit volume
 
   scene::Scene scene_;
@@ -121,6 +148,8 @@ class Solver {
   std::vector<Eigen::Matrix2d> excess_;  // (σ − σ_c·1)/ρ², in-plane, every particle
   std::vector<double> top_force_, bottom_force_, internal_power_, viscous_power_;
   std::vector<double> plastic_dissipated_, damage_dissipated_, confinement_plastic_;  // of this step
+  std::array<double, std::size_t(Phase::count)> phase_seconds_{};
+  std::chrono::steady_clock::time_point phase_end_;  // when the last timed phase ended
 };
 
 }  // namespace crushband::sph
