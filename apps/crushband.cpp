@@ -2,6 +2,7 @@
 // (run_*) by calling a library; main parses and turns the library's errors into exit codes.
 #include <CLI/CLI.hpp>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
@@ -160,7 +161,7 @@ int run_fem_run(const FemRunCommand& c, const Build& build) {
   return 0;
 }
 
-// crushband bench: SPH particle-steps per second.
+// crushband bench: SPH particle-steps per second, and the time of each phase of a step.
 struct BenchCommand {
   fs::path scene;
   long steps = 500;
@@ -174,12 +175,29 @@ void add_bench(CLI::App& app, BenchCommand& c, CLI::App*& sub) {
   sub->add_option("--set", c.overrides, set_help);
 }
 
+// One row per phase: its time per step [µs] and its share of the step, on 1 and on 2 threads.
+void print_phase_table(const sph::BenchResult& one, const sph::BenchResult& two, long steps) {
+  const auto total = [](const sph::BenchResult& r) {
+    double sum = 0.0;
+    for (const sph::PhaseTime& phase : r.phases) sum += phase.seconds;
+    return sum;
+  };
+  const double total_one = total(one), total_two = total(two), per_step = 1e6 / double(steps);
+  std::printf("%-20s %14s %7s %14s %7s\n", "phase", "1 thread us", "share", "2 threads us", "share");
+  for (std::size_t k = 0; k < one.phases.size(); ++k)
+    std::printf("%-20s %14.2f %6.1f%% %14.2f %6.1f%%\n", one.phases[k].name.c_str(), one.phases[k].seconds * per_step,
+                100.0 * one.phases[k].seconds / total_one, two.phases[k].seconds * per_step,
+                100.0 * two.phases[k].seconds / total_two);
+  std::printf("%-20s %14.2f %6.1f%% %14.2f %6.1f%%\n", "step", total_one * per_step, 100.0, total_two * per_step, 100.0);
+}
+
 int run_bench(const BenchCommand& c) {
   const auto s = scene::load_scene(c.scene, c.overrides);
-  const double one = sph::particle_steps_per_second(s, c.steps, 1);
-  const double two = sph::particle_steps_per_second(s, c.steps, 2);
-  std::cout << s.name << ": particle-steps/s: 1 thread " << one << ", 2 threads " << two << " (" << two / 2.0
-            << " per core; speed-up " << two / one << ")\n";
+  const sph::BenchResult one = sph::bench(s, c.steps, 1), two = sph::bench(s, c.steps, 2);
+  std::cout << s.name << ": particle-steps/s: 1 thread " << one.particle_steps_per_second << ", 2 threads "
+            << two.particle_steps_per_second << " (" << two.particle_steps_per_second / 2.0 << " per core; speed-up "
+            << two.particle_steps_per_second / one.particle_steps_per_second << ")\n";
+  print_phase_table(one, two, c.steps);
   return 0;
 }
 

@@ -305,6 +305,7 @@ void run_in_folder(const scene::Scene& scene, const RunOptions& o, RunSummary& s
       progress.update(solver);
     }
   } catch (const Instability&) {
+    summary.phases = solver.phase_times();
     outputs.snapshot_unstable(solver);
     progress.finish(solver);
     throw;
@@ -317,6 +318,7 @@ void run_in_folder(const scene::Scene& scene, const RunOptions& o, RunSummary& s
   summary.steps = solver.step_count();
   summary.reached_end = solver.finished();
   summary.final_strain = solver.measures().axial_strain;
+  summary.phases = solver.phase_times();
   summary.wall_seconds = std::chrono::duration<double>(clock::now() - start).count();
 }
 
@@ -326,6 +328,7 @@ io::RunRecord record_of(io::RunRecord r, const RunSummary& s) {
   r.final_strain = s.final_strain;
   r.peak_differential_stress = s.peak_differential_stress, r.strain_at_peak = s.strain_at_peak;
   r.max_ekin_over_wext = s.max_quasi_static;
+  for (const PhaseTime& phase : s.phases) r.phase_seconds.emplace_back(phase.name, phase.seconds);
   return r;
 }
 
@@ -355,14 +358,15 @@ RunSummary run(const scene::Scene& scene, const RunOptions& o) {
   return summary;
 }
 
-double particle_steps_per_second(const scene::Scene& scene, long steps, int threads) {
+BenchResult bench(const scene::Scene& scene, long steps, int threads) {
   omp_set_num_threads(threads);
   Solver solver(scene);
   for (int i = 0; i < 20; ++i) solver.step();
+  solver.reset_phase_times();
   const auto start = std::chrono::steady_clock::now();
   for (long i = 0; i < steps; ++i) solver.step();
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  return double(steps) * double(solver.particles().x.cols()) / seconds;
+  return {double(steps) * double(solver.particles().x.cols()) / seconds, solver.phase_times()};
 }
 
 }  // namespace crushband::sph

@@ -29,7 +29,8 @@ struct RunRecord {
   double strain_at_peak = 0.0;                          // γ_a
   double max_ekin_over_wext = 0.0;                      // largest E_kin/W_ext at an output
   long size = 0;                                        // particles (SPH) or dofs (FEM)
-  // FEM: wall time by phase of the last invocation, in the run's order; absent when empty.
+  // Wall time by phase of the last invocation (FEM: of the run, SPH: of its step), in the run's
+  // order; absent when empty.
   std::vector<std::pair<std::string, double>> phase_seconds;
 };
 

@@ -5,8 +5,10 @@
 // a checkpoint that --resume continues.
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "crushband/scene/scene.hpp"
+#include "crushband/sph/solver.hpp"
 
 namespace crushband::sph {
 
@@ -29,12 +31,17 @@ struct RunSummary {
   bool interrupted = false;  // Ctrl-C or SIGTERM
   int stop_signal = 0;       // the signal that interrupted the run
   bool reached_end = false;  // the platen reached final_strain (not stopped by --steps or a signal)
+  std::vector<PhaseTime> phases;  // wall time by phase of the step, of this invocation
 };
 
 RunSummary run(const scene::Scene& scene, const RunOptions& options);
 
-// Particle-steps per second of the scene's solver on `threads` threads, timed over `steps` steps
-// after a warm-up (domain and dummy particles counted).
-double particle_steps_per_second(const scene::Scene& scene, long steps, int threads);
+struct BenchResult {
+  double particle_steps_per_second = 0.0;  // domain and dummy particles counted
+  std::vector<PhaseTime> phases;           // wall time by phase over the timed steps
+};
+
+// The scene's solver on `threads` threads, timed over `steps` steps after a warm-up.
+BenchResult bench(const scene::Scene& scene, long steps, int threads);
 
 }  // namespace crushband::sph
