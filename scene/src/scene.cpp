@@ -61,6 +61,8 @@ SphSettings read_sph(TableReader t, const Loading& loading) {
   s.viscosity_alpha = t.number("viscosity_alpha", Range::non_negative(), s.viscosity_alpha);
   s.viscosity_beta = t.number("viscosity_beta", Range::non_negative(), s.viscosity_beta);
   s.kernel_correction = t.boolean("kernel_correction", false);
+  s.dummy_velocity = t.enumeration<DummyVelocity>(
+      "dummy_velocity", {{"platen", DummyVelocity::platen}, {"mirrored", DummyVelocity::mirrored}});
   t.finish();
   return s;
 }

@@ -71,6 +71,13 @@ inline Eigen::Matrix2d confined_stress_over_rho2(const Tensor2& stress, double s
   return (in_plane(stress) - sigma_c * Eigen::Matrix2d::Identity()) / (rho * rho);
 }
 
+// Adami, Hu & Adams (2012), Eq. 23: the dummy velocity 2u_w − ṽ mirrors the specimen's Shepard
+// velocity ṽ at the dummy about its platen's u_w, so that the velocity interpolated across the face
+// is u_w. For a frictionless dummy u_w,x = ṽ_x, so only the normal component is mirrored.
+inline Eigen::Vector2d mirrored_velocity(const Eigen::Vector2d& platen, const Eigen::Vector2d& shepard) {
+  return 2.0 * platen - shepard;
+}
+
 struct Viscosity {
   double alpha, beta, c, h;  // α_π, β_π, the wave speed c_s, the smoothing length h
 };
@@ -121,6 +128,7 @@ Solver::Solver(const scene::Scene& s, Specimen specimen)
   p_.kind = specimen_.kind;
   p_.domain = domain;
   p_.stress.assign(std::size_t(n), sigma_c * Tensor2::Identity());
+  p_.dummy_velocity = Positions<2>::Zero(2, n - domain);
   p_.velocity_gradient.assign(std::size_t(domain), Eigen::Matrix2d::Zero());
   p_.equivalent_strain.assign(std::size_t(domain), 0.0);
   p_.nonlocal_strain.assign(std::size_t(domain), 0.0);
@@ -200,13 +208,16 @@ void Solver::cache_kernel() {
 
 // Dummy stress: Shepard average of the domain neighbours (Yang et al. 2020), σ_c·1 without any.
 // Bonded dummies move with their platen; frictionless ones also take the domain's lateral velocity.
+// L and Π_ij see that velocity, or with sph.dummy_velocity = "mirrored" its mirror image of the
+// domain's Shepard velocity (the platen's velocity again for a dummy without domain neighbours).
 void Solver::extrapolate_to_dummies() {
   const int n = int(p_.x.cols()), domain = int(p_.domain);
   const bool frictionless = scene_.loading.contact == scene::PlatenContact::frictionless;
+  const bool mirrored = scene_.sph->dummy_velocity == scene::DummyVelocity::mirrored;
   const Tensor2 confinement = scene_.loading.confining * Tensor2::Identity();
 #pragma omp parallel for schedule(static)
   for (int i = domain; i < n; ++i) {
-    double weight = 0.0, vx = 0.0;
+    double weight = 0.0, vx = 0.0, vy = 0.0;
     Tensor2 stress = Tensor2::Zero();
     neighbours_.for_each_pair(i, [&](int j, double wij, const auto&) {
       if (j >= domain) return;
@@ -214,15 +225,20 @@ void Solver::extrapolate_to_dummies() {
       weight += w;
       stress += w * p_.stress[j];
       vx += w * p_.v(0, j);
+      vy += w * p_.v(1, j);
     });
     p_.stress[i] = weight > 0.0 ? Tensor2(stress / weight) : confinement;
     p_.v(0, i) = frictionless && weight > 0.0 ? vx / weight : 0.0;
     p_.v(1, i) = p_.kind[i] == ParticleKind::top_platen ? platen_velocity_ : 0.0;
+    p_.dummy_velocity.col(i - domain) = mirrored && weight > 0.0
+                                            ? mirrored_velocity(p_.v.col(i), Eigen::Vector2d(vx, vy) / weight)
+                                            : Eigen::Vector2d(p_.v.col(i));
   }
 }
 
 // L_i (Eq. 28), optionally times the inverse of Σ_j V_j (x_j − x_i) ⊗ ∇_iW_ij, and ρ̇_i (Eq. 29),
-// in one pass over the pairs.
+// in one pass over the pairs. ρ̇ sees the dummies' own velocity, as Adami et al.'s continuity sees
+// the wall's.
 void Solver::velocity_gradient_and_continuity() {
   const int domain = int(p_.domain);
   const bool correct = scene_.sph->kernel_correction;
@@ -232,7 +248,7 @@ void Solver::velocity_gradient_and_continuity() {
     double drho = 0.0;
     neighbours_.for_each_pair(i, [&](int j, double, const auto& g) {
       const Eigen::Vector2d vij = p_.v.col(i) - p_.v.col(j);
-      add_velocity_gradient_term(L, volume_[j], vij, g);
+      add_velocity_gradient_term(L, volume_[j], p_.v.col(i) - seen_velocity(j), g);
       if (correct) add_velocity_gradient_term(moment, volume_[j], p_.x.col(i) - p_.x.col(j), g);
       drho += continuity_term(p_.mass[j], vij, g);
     });
@@ -327,8 +343,8 @@ void Solver::momentum() {
     Eigen::Vector2d a = Eigen::Vector2d::Zero(), a_viscous = Eigen::Vector2d::Zero();
     double top = 0.0, bottom = 0.0;
     neighbours_.for_each_pair(i, [&](int j, double, const auto& g) {
-      const double pi_ij = artificial_viscosity(viscosity, p_.v.col(i) - p_.v.col(j), p_.x.col(i) - p_.x.col(j),
-                                                p_.rho[i], p_.rho[j]);
+      const double pi_ij = artificial_viscosity(viscosity, p_.v.col(i) - seen_velocity(j),
+                                                p_.x.col(i) - p_.x.col(j), p_.rho[i], p_.rho[j]);
       const Eigen::Vector2d f = pair_acceleration(p_.mass[j], excess_[i], excess_[j], pi_ij, g);
       a += f;
       a_viscous -= p_.mass[j] * pi_ij * g;

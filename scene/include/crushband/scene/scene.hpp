@@ -36,6 +36,10 @@ struct Heterogeneity {
   std::uint64_t seed = 0;
 };
 
+// The velocity the dummy platen particles show the specimen in the velocity gradient and the artificial
+// viscosity (docs/model.md §3): their platen's, or mirrored about it (Adami, Hu & Adams 2012).
+enum class DummyVelocity { platen, mirrored };
+
 struct SphSettings {
   double spacing = 0.0;        // Δ [m]
   double kh = 1.5;             // h = k_h Δ
@@ -46,6 +50,7 @@ struct SphSettings {
   double output_interval = 0.0;  // γ_a between snapshots
   double viscosity_alpha = 0.2, viscosity_beta = 0.4;  // Monaghan α_π, β_π
   bool kernel_correction = false;  // gradient correction at free surfaces (docs/model.md §3)
+  DummyVelocity dummy_velocity = DummyVelocity::platen;
 };
 
 enum class PathControl { displacement, dissipation, neck };

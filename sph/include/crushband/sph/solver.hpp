@@ -30,6 +30,7 @@ struct Particles {
   std::vector<ParticleKind> kind;
   long domain = 0;                                 // particles [0, domain) are the specimen
   std::vector<material::Tensor2> stress;           // all; dummies: extrapolated from the domain
+  Positions<2> dummy_velocity;  // dummies (column k − domain): the velocity L and Π_ij see (sph.dummy_velocity)
   std::vector<Eigen::Matrix2d> velocity_gradient;  // domain
   std::vector<material::State> state;              // domain
   std::vector<double> equivalent_strain;           // domain: local ε_eq of this step
@@ -126,6 +127,10 @@ class Solver {
   void check_stability() const;
   void add_up_energies_and_advance();
 
+  // The velocity particle k shows its neighbours in L and Π_ij: its own, or a dummy's dummy_velocity.
+  Eigen::Vector2d seen_velocity(int k) const {
+    return k < p_.domain ? Eigen::Vector2d(p_.v.col(k)) : Eigen::Vector2d(p_.dummy_velocity.col(k - p_.domain));
+  }
   void restore_checkpoint(const std::filesystem::path& file);
   double stored_energy(const material::State& s) const;  // per unit volume
 
