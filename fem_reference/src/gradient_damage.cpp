@@ -4,6 +4,7 @@
 #include "crushband/fem/gradient_damage.hpp"
 
 #include <deal.II/base/multithread_info.h>
+#include <deal.II/base/quadrature_point_data.h>
 #include <deal.II/base/quadrature_lib.h>
 #include <deal.II/base/timer.h>
 #include <deal.II/base/work_stream.h>
@@ -85,9 +86,159 @@ bool in_notch(const scene::Geometry& g, const Point<2>& c) {
   return g.notch && scene::in_notch(*g.notch, 0.5 * g.width - std::abs(c[0]), c[1], 0.5 * g.height);
 }
 
+// A quadrature point's history (step-44's PointHistory): the committed state, the Newton
+// iterate's, the point's E scale (Customisation::stiffness_scale) and its weight JxW (small
+// strain: the reference geometry).
+struct PointHistory {
+  material::State committed, iterate;
+  double stiffness_scale = 1.0;
+  double weight = 0.0;
+  void commit() { committed = iterate; }
+  void reject() { iterate = committed; }
+};
+
 }  // namespace
 
 struct GradientDamageSolver::Impl {
+  // What a point, a cell and a Newton iterate carry between the phases; first the material update
+  // at one point with the derivatives the coupled tangent needs.
+  struct PointResult {
+    material::Update update;
+    double source = 0.0;
+    Mandel dsource_dstrain = Mandel::Zero();  // ∂ε_eq/∂ε (Mandel, so contraction is a dot product)
+    double dsource_dnonlocal = 0.0;
+    Mandel dstress_dnonlocal = Mandel::Zero();
+  };
+
+  // What one quadrature point gives R and K before the shape functions (docs/model.md §5): the
+  // stress of R_u, generalized-α's (1 − α_f)(σ_n+1 − σ_c·1) + α_f(σ_n − σ_c·1) in dynamics, and
+  // the inertia ρ((1 − α_m)a_n+1 + α_m a_n) with its derivative; the reactions take σ_n+1 and
+  // ρ a_n+1, the state at t_n+1.
+  struct PointTerms {
+    PointResult r;
+    Mandel stress = Mandel::Zero(), reaction_stress = Mandel::Zero();
+    double force_weight = 1.0;  // ∂(stress of R_u)/∂σ_n+1 = 1 − α_f
+    Tensor<1, 2> inertia, reaction_inertia;
+    double mass_coefficient = 0.0;  // ρ(1 − α_m)/(β Δt²) = ∂inertia/∂u
+    Mandel elastic_strain = Mandel::Zero(), dissipation_rate = Mandel::Zero();
+  };
+
+  // Per assembly thread (step-44's ScratchData): FEValues, the fields at the cell's points and the
+  // shape functions at the current point.
+  struct ScratchData {
+    FEValues<2> values;
+    std::vector<SymmetricTensor<2, 2>> strains;
+    std::vector<double> nonlocal_values;
+    std::vector<Tensor<1, 2>> nonlocal_gradients, inertia, accelerations;
+    std::vector<Mandel> B;                // sym∇φ_i embedded in 3×3 (Mandel) of the u shapes
+    std::vector<Tensor<1, 2>> N, grad_w;  // φ_i of u; ∇w_i of ε̄
+    std::vector<double> w;                // w_i of ε̄
+    ScratchData(const FiniteElement<2>& fe, const Quadrature<2>& q)
+        : values(fe, q, update_values | update_gradients | update_JxW_values),
+          strains(q.size()),
+          nonlocal_values(q.size()),
+          nonlocal_gradients(q.size()),
+          inertia(q.size()),
+          accelerations(q.size()),
+          B(fe.n_dofs_per_cell(), Mandel::Zero()),
+          N(fe.n_dofs_per_cell()),
+          grad_w(fe.n_dofs_per_cell()),
+          w(fe.n_dofs_per_cell(), 0.0) {}
+    ScratchData(const ScratchData& o) : ScratchData(o.values.get_fe(), o.values.get_quadrature()) {}
+  };
+
+  // One cell's contribution (step-44's PerTaskData): −R and K, the reactions' part, and why the
+  // material update failed, if it did.
+  struct PerTaskData {
+    FullMatrix<double> matrix;
+    Vector<double> rhs, reaction, dissipation_gradient;
+    std::vector<types::global_dof_index> indices;
+    bool failed = false;
+    material::UpdateStatus status = material::UpdateStatus::ok;
+    Point<2> where;
+    double material_seconds = 0.0;  // of the cell's point updates
+    explicit PerTaskData(unsigned n) : matrix(n, n), rhs(n), reaction(n), dissipation_gradient(n), indices(n) {}
+  };
+
+  // The Newton residual of an iterate and its convergence, shared by the Newton loops: ‖R_u‖ and
+  // ‖R_ε̄‖ over the free dofs (different units), each against its reference of the step.
+  struct Convergence {
+    double u = 0.0, nonlocal = 0.0;              // of the iterate
+    double reference_u = 1.0, reference_nonlocal = 1.0;
+    double merit() const { return std::hypot(u / reference_u, nonlocal / reference_nonlocal); }
+    bool finite() const { return std::isfinite(u) && std::isfinite(nonlocal); }
+    bool within(double tolerance) const { return u <= tolerance * reference_u && nonlocal <= tolerance * reference_nonlocal; }
+    void record(NewtonReport& report, int iteration) const {
+      report.residuals.push_back(u / reference_u);
+      report.nonlocal_residuals.push_back(nonlocal / reference_nonlocal);
+      report.iterations = iteration;
+    }
+  };
+
+  Impl(const scene::Scene& s, Customisation c);
+
+  // Setup (step-44's make_grid, system_setup, setup_qph)
+  void make_mesh();                    // the block minus the notches, refined at the neck; boundary ids
+  void setup_system();                 // the five parts below, in this order
+  void setup_dofs_and_constraints();   // dofs (Cuthill–McKee), hanging nodes, the platens' increment constraints
+  void setup_matrices();               // sparsity patterns, tangents and the solver's vectors
+  void setup_projection();             // the Q1 dofs and mass matrix of the L2 projection for output
+  void setup_dof_maps();               // which dofs are ε̄, u_y, on a platen; the neck gauge; u and ε̄ shapes
+  void setup_quadrature_history();     // σ0, p_c0, the E scale and JxW at every point
+  void assemble_mass_matrix();         // the consistent mass of the u shapes (dynamics)
+  types::global_dof_index pinned_x_dof() const;         // u_x pinned against rigid translation
+  types::global_dof_index uy_dof_near(double y) const;  // u_y of the vertex nearest (0, y)
+  template <class F>
+  void for_each_point(F&& f) const;    // every PointHistory, in active-cell/q order
+
+  // Material at a quadrature point
+  material::Parameters parameters_at(const PointHistory& point) const;  // the parameters, E scaled
+  double relaxed(double nonlocal, double kappa_n, double& slope) const;  // κ's input, viscous regularisation
+  PointResult evaluate_point(const PointHistory& point, const Tensor2& strain, double nonlocal_field) const;
+  PointTerms point_terms(const PointHistory& point, const ScratchData& s, unsigned q) const;  // for R and K
+
+  // Assembly (step-44's assemble_system, assemble_system_one_cell, copy_local_to_global_K)
+  bool assemble(std::string& failure);  // R and K at the iterate; false when a material update fails
+  void iterate_kinematics();            // a_n+1 and the inertia of the iterate (dynamics)
+  void assemble_one_cell(const typename DoFHandler<2>::active_cell_iterator& cell, ScratchData& s,
+                         PerTaskData& c);                 // material update and −R, K of one cell
+  void fields_at_points(ScratchData& s) const;            // ε, ε̄, ∇ε̄ and inertia at the cell's points
+  void shape_functions_at(ScratchData& s, unsigned q) const;  // B_i, φ_i, w_i, ∇w_i at point q
+  void add_displacement_rows(const PointTerms& t, const ScratchData& s, double JxW,
+                             PerTaskData& c) const;       // −R_u, K_uu, K_uē
+  void add_nonlocal_rows(const PointTerms& t, const ScratchData& s, unsigned q, double JxW,
+                         PerTaskData& c) const;           // −R_ε̄, K_ēu, K_ēē
+  void copy_local_to_global(const PerTaskData& c, bool& failed, std::string& failure);  // both systems
+
+  // Newton under displacement control (step-44's solve_nonlinear_timestep)
+  NewtonReport newton(double uy);             // one load (or time) step to the platen at uy
+  void apply_platen_displacement(double uy);  // the predictor and the platens' values
+  bool line_search(const Vector<double>& step, Convergence& c, NewtonReport& report);  // backtracking
+  Convergence residual_norms() const;         // ‖R_u‖, ‖R_ε̄‖ of the free dofs
+  bool factorise(NewtonReport& report);       // UMFPACK of the tangent
+  void solve_increment(Vector<double>& x);    // K⁻¹x, constrained dofs set
+
+  // Path controls: the platen displacement an unknown, one scalar constraint
+  NewtonReport newton_constrained(bool dissipation, double target);  // dissipation or neck control
+  bool bordered_step(bool dissipation, double g, double F0, double F, double& lambda,
+                     NewtonReport& report);              // one bordered correction of (a, λ)
+  double dissipation_of_iterate(double F0, double F) const;  // energy dissipated since the commit
+
+  // Commit (step-44's update_qph_incremental, at the end of a step)
+  void commit();                                         // the iterate becomes the committed state
+  void commit_step();                                    // the step's energies; v and a (dynamics)
+  void reject();                                         // back to the committed state
+  std::vector<material::State> committed_states() const;  // in active-cell/q order (checkpoint)
+  void restore_states(const std::vector<material::State>& states);  // committed and iterate
+
+  // Output (step-44's output_results) and sampling
+  Vector<double> project(const std::function<double(const material::State&)>& f) const;  // L2 to Q1
+  static const std::vector<std::pair<std::string, std::function<double(const material::State&)>>>&
+  output_fields();  // the projected fields' names and values
+  double cell_average(const typename Triangulation<2>::active_cell_iterator& cell,
+                      const std::function<double(const material::State&)>& f) const;  // over its points
+  typename Triangulation<2>::active_cell_iterator cell_around(double x, double y) const;
+
   // CPU and wall time by phase, from the solver's construction on (docs/outputs.md); the material
   // update runs inside the assembly threads, so it is summed there instead (material_seconds).
   mutable std::ostringstream timer_text;
@@ -154,11 +305,11 @@ struct GradientDamageSolver::Impl {
   SparseMatrix<double> projection_mass;
   std::vector<double> support_y;  // y of each dof's support point
 
-  // Quadrature-point history (step-44): committed states, the current iterate, per-point E scale
-  // and p_c0.
-  std::vector<material::State> history, iterate;
-  std::vector<double> stiffness_scale;
-  std::vector<double> point_weight;  // JxW of every point (small strain: the reference geometry)
+  // Quadrature-point history (step-44): a PointHistory at every point of every active cell, and
+  // each cell's points taken from the storage once, by active_cell_index: get_data() allocates a
+  // vector and looks the cell up by id, and the assembly asks on every cell of every iteration.
+  CellDataStorage<typename Triangulation<2>::cell_iterator, PointHistory> quadrature_history;
+  std::vector<std::vector<std::shared_ptr<PointHistory>>> cell_history;
   double top_displacement = 0.0, committed_top_displacement = 0.0, dt = 0.0;
   double time = 0.0;  // Σ dt of the committed steps
 
@@ -176,829 +327,811 @@ struct GradientDamageSolver::Impl {
   } energy;
   Vector<double> line_start;  // the iterate a line search starts from
   std::array<Vector<double>, 4> bordered;  // the bordered Newton's k, h, x1, x2
+};
+GradientDamageSolver::Impl::Impl(const scene::Scene& s, Customisation c)
+    : scene(s),
+      settings(fem_settings(s)),
+      parameters(s.model.parameters),
+      options(s.model.options),
+      model(s.model.damage.model),
+      // The integral form is solved as its second-order approximation, the implicit gradient
+      // model with l² = A2 (docs/model.md §5): both read the same scene.
+      gradient(s.model.options.damage && (s.model.damage.model == scene::NonlocalModel::gradient ||
+                                          s.model.damage.model == scene::NonlocalModel::integral)),
+      custom(std::move(c)),
+      fe(FE_Q<2>(unsigned(settings.degree_displacement)), 2,
+         gradient ? static_cast<const FiniteElement<2>&>(FE_Q<2>(unsigned(settings.degree_nonlocal)))
+                  : static_cast<const FiniteElement<2>&>(FE_Nothing<2>()),
+         1),
+      quadrature(unsigned(settings.degree_displacement) + 1),
+      face_quadrature(unsigned(settings.degree_displacement) + 1) {
+  if (model == scene::NonlocalModel::integral && (s.model.damage.length || s.model.damage.length_over_spacing))
+    throw scene::InputError(s.file.string() +
+                            ": keys 'damage.l'/'damage.l_over_delta' belong to the gradient model; the integral "
+                            "model's length is the kernel's (l² = A2 = 5h²/36)");
+  // Same default length as the SPH run: h = k_h Δ of [sph], or 1.5 × the element size.
+  const double spacing = s.sph ? s.sph->spacing : settings.element_size;
+  l2 = scene::gradient_length_squared(s.model.damage, spacing, s.sph ? s.sph->kh * spacing : 1.5 * spacing);
+  density = parameters.rho0 * (s.sph ? s.sph->density_scale : 1.0);
+  platen_velocity = s.loading.platen_speed * (s.sph ? s.sph->speed_scale : 1.0);
+  TimerOutput::Scope phase(timer, "setup");
+  make_mesh();
+  setup_system();
+}
 
-  Impl(const scene::Scene& s, Customisation c)
-      : scene(s),
-        settings(fem_settings(s)),
-        parameters(s.model.parameters),
-        options(s.model.options),
-        model(s.model.damage.model),
-        // The integral form is solved as its second-order approximation, the implicit gradient
-        // model with l² = A2 (docs/model.md §5): both read the same scene.
-        gradient(s.model.options.damage && (s.model.damage.model == scene::NonlocalModel::gradient ||
-                                            s.model.damage.model == scene::NonlocalModel::integral)),
-        custom(std::move(c)),
-        fe(FE_Q<2>(unsigned(settings.degree_displacement)), 2,
-           gradient ? static_cast<const FiniteElement<2>&>(FE_Q<2>(unsigned(settings.degree_nonlocal)))
-                    : static_cast<const FiniteElement<2>&>(FE_Nothing<2>()),
-           1),
-        quadrature(unsigned(settings.degree_displacement) + 1),
-        face_quadrature(unsigned(settings.degree_displacement) + 1) {
-    if (model == scene::NonlocalModel::integral && (s.model.damage.length || s.model.damage.length_over_spacing))
-      throw scene::InputError(s.file.string() +
-                              ": keys 'damage.l'/'damage.l_over_delta' belong to the gradient model; the integral "
-                              "model's length is the kernel's (l² = A2 = 5h²/36)");
-    // Same default length as the SPH run: h = k_h Δ of [sph], or 1.5 × the element size.
-    const double spacing = s.sph ? s.sph->spacing : settings.element_size;
-    l2 = scene::gradient_length_squared(s.model.damage, spacing, s.sph ? s.sph->kh * spacing : 1.5 * spacing);
-    density = parameters.rho0 * (s.sph ? s.sph->density_scale : 1.0);
-    platen_velocity = s.loading.platen_speed * (s.sph ? s.sph->speed_scale : 1.0);
-    TimerOutput::Scope phase(timer, "setup");
-    make_mesh();
-    setup_system();
-  }
 
-  void make_mesh() {
-    const scene::Geometry& g = scene.geometry;
-    const unsigned nx = std::max(1u, unsigned(std::lround(g.width / settings.element_size)));
-    const unsigned ny = std::max(1u, unsigned(std::lround(g.height / settings.element_size)));
-    Triangulation<2> block;
-    GridGenerator::subdivided_hyper_rectangle(block, {nx, ny}, Point<2>(-0.5 * g.width, 0.0),
-                                              Point<2>(0.5 * g.width, g.height));
-    std::set<Triangulation<2>::active_cell_iterator> notch;
-    for (const auto& cell : block.active_cell_iterators())
-      if (in_notch(g, cell->center())) notch.insert(cell);
-    if (notch.empty()) triangulation.copy_triangulation(block);
-    else GridGenerator::create_triangulation_with_removed_cells(block, notch, triangulation);
-    if (settings.neck_element_size && g.notch)
-      while (true) {
-        bool refined = false;
-        for (const auto& cell : triangulation.active_cell_iterators())
-          if (std::abs(cell->center()[1] - 0.5 * g.height) < g.notch->height &&
-              cell->extent_in_direction(0) > *settings.neck_element_size * (1 + 1e-9)) {
-            cell->set_refine_flag();
-            refined = true;
-          }
-        if (!refined) break;
-        triangulation.execute_coarsening_and_refinement();
-      }
-    if (custom.mesh_distortion > 0.0) GridTools::distort_random(custom.mesh_distortion, triangulation, true, 7);
-    for (const auto& cell : triangulation.active_cell_iterators())
-      for (const auto& face : cell->face_iterators())
-        if (face->at_boundary()) {
-          const double y = face->center()[1];
-          face->set_boundary_id(std::abs(y) < 1e-9 * g.height                ? bottom
-                                : std::abs(y - g.height) < 1e-9 * g.height ? top
-                                                                             : free_surface);
+void GradientDamageSolver::Impl::make_mesh() {
+  const scene::Geometry& g = scene.geometry;
+  const unsigned nx = std::max(1u, unsigned(std::lround(g.width / settings.element_size)));
+  const unsigned ny = std::max(1u, unsigned(std::lround(g.height / settings.element_size)));
+  Triangulation<2> block;
+  GridGenerator::subdivided_hyper_rectangle(block, {nx, ny}, Point<2>(-0.5 * g.width, 0.0),
+                                            Point<2>(0.5 * g.width, g.height));
+  std::set<Triangulation<2>::active_cell_iterator> notch;
+  for (const auto& cell : block.active_cell_iterators())
+    if (in_notch(g, cell->center())) notch.insert(cell);
+  if (notch.empty()) triangulation.copy_triangulation(block);
+  else GridGenerator::create_triangulation_with_removed_cells(block, notch, triangulation);
+  if (settings.neck_element_size && g.notch)
+    while (true) {
+      bool refined = false;
+      for (const auto& cell : triangulation.active_cell_iterators())
+        if (std::abs(cell->center()[1] - 0.5 * g.height) < g.notch->height &&
+            cell->extent_in_direction(0) > *settings.neck_element_size * (1 + 1e-9)) {
+          cell->set_refine_flag();
+          refined = true;
         }
+      if (!refined) break;
+      triangulation.execute_coarsening_and_refinement();
+    }
+  if (custom.mesh_distortion > 0.0) GridTools::distort_random(custom.mesh_distortion, triangulation, true, 7);
+  for (const auto& cell : triangulation.active_cell_iterators())
+    for (const auto& face : cell->face_iterators())
+      if (face->at_boundary()) {
+        const double y = face->center()[1];
+        face->set_boundary_id(std::abs(y) < 1e-9 * g.height                ? bottom
+                              : std::abs(y - g.height) < 1e-9 * g.height ? top
+                                                                           : free_surface);
+      }
+}
+
+void GradientDamageSolver::Impl::setup_system() {
+  setup_dofs_and_constraints();
+  setup_matrices();
+  setup_projection();
+  setup_dof_maps();
+  setup_quadrature_history();
+  if (dynamic) assemble_mass_matrix();
+}
+
+void GradientDamageSolver::Impl::setup_dofs_and_constraints() {
+  dof_handler.reinit(triangulation);
+  dof_handler.distribute_dofs(fe);
+  DoFRenumbering::Cuthill_McKee(dof_handler);
+  hanging.clear();
+  DoFTools::make_hanging_node_constraints(dof_handler, hanging);
+  hanging.close();
+
+  // Platen constraints on the increment: bottom fixed, top displaced; frictionless platens
+  // constrain only u_y, with u_x pinned at one bottom vertex against rigid translation.
+  increment_constraints.clear();
+  increment_constraints.merge(hanging);
+  const bool bonded = scene.loading.contact == scene::PlatenContact::bonded;
+  const ComponentMask all = fe.component_mask(displacement);
+  const ComponentMask y_only = fe.component_mask(FEValuesExtractors::Scalar(1));
+  Functions::ZeroFunction<2> zero(3);
+  for (types::boundary_id b : {bottom, top})
+    VectorTools::interpolate_boundary_values(dof_handler, b, zero, increment_constraints, bonded ? all : y_only);
+  if (!bonded) {
+    const auto x_pin = pinned_x_dof();
+    if (!increment_constraints.is_constrained(x_pin)) increment_constraints.add_line(x_pin);
   }
+  increment_constraints.close();
+}
 
-  void setup_system() {
-    dof_handler.reinit(triangulation);
-    dof_handler.distribute_dofs(fe);
-    DoFRenumbering::Cuthill_McKee(dof_handler);
-    hanging.clear();
-    DoFTools::make_hanging_node_constraints(dof_handler, hanging);
-    hanging.close();
+void GradientDamageSolver::Impl::setup_matrices() {
+  DynamicSparsityPattern dsp(dof_handler.n_dofs());
+  DoFTools::make_sparsity_pattern(dof_handler, dsp, increment_constraints, false);
+  sparsity.copy_from(dsp);
+  tangent.reinit(sparsity);
+  if (path_controlled || dynamic) {
+    DynamicSparsityPattern full_dsp(dof_handler.n_dofs());
+    DoFTools::make_sparsity_pattern(dof_handler, full_dsp);
+    full_sparsity.copy_from(full_dsp);
+  }
+  if (path_controlled) full_tangent.reinit(full_sparsity);
+  for (auto* v : {&solution, &committed_solution, &residual, &full_residual, &committed_full_residual,
+                  &dissipation_gradient, &velocity, &acceleration, &iterate_acceleration, &inertia_field, &line_start})
+    v->reinit(dof_handler.n_dofs());
+  for (auto& v : bordered) v.reinit(dof_handler.n_dofs());
+}
 
-    // Platen constraints on the increment: bottom fixed, top displaced; frictionless platens
-    // constrain only u_y, with u_x pinned at one bottom vertex against rigid translation.
-    increment_constraints.clear();
-    increment_constraints.merge(hanging);
-    const bool bonded = scene.loading.contact == scene::PlatenContact::bonded;
-    const ComponentMask all = fe.component_mask(displacement);
-    const ComponentMask y_only = fe.component_mask(FEValuesExtractors::Scalar(1));
-    Functions::ZeroFunction<2> zero(3);
-    for (types::boundary_id b : {bottom, top})
-      VectorTools::interpolate_boundary_values(dof_handler, b, zero, increment_constraints, bonded ? all : y_only);
-    if (!bonded) {
-      const auto x_pin = pinned_x_dof();
-      if (!increment_constraints.is_constrained(x_pin)) increment_constraints.add_line(x_pin);
+void GradientDamageSolver::Impl::setup_projection() {
+  projection_dofs.reinit(triangulation);
+  projection_dofs.distribute_dofs(projection_fe);
+  projection_constraints.clear();
+  DoFTools::make_hanging_node_constraints(projection_dofs, projection_constraints);
+  projection_constraints.close();
+  DynamicSparsityPattern p(projection_dofs.n_dofs());
+  DoFTools::make_sparsity_pattern(projection_dofs, p, projection_constraints, false);
+  projection_sparsity.copy_from(p);
+  projection_mass.reinit(projection_sparsity);
+  FEValues<2> v(projection_fe, quadrature, update_values | update_JxW_values);
+  FullMatrix<double> local(projection_fe.n_dofs_per_cell(), projection_fe.n_dofs_per_cell());
+  std::vector<types::global_dof_index> dofs(projection_fe.n_dofs_per_cell());
+  for (const auto& cell : projection_dofs.active_cell_iterators()) {
+    v.reinit(cell);
+    local = 0.0;
+    for (unsigned q = 0; q < quadrature.size(); ++q)
+      for (unsigned i = 0; i < local.m(); ++i)
+        for (unsigned j = 0; j < local.n(); ++j) local(i, j) += v.shape_value(i, q) * v.shape_value(j, q) * v.JxW(q);
+    cell->get_dof_indices(dofs);
+    projection_constraints.distribute_local_to_global(local, dofs, projection_mass);
+  }
+}
+
+// Which dofs are ε̄, which are u_y (with the y of their support points, for the predictor) and
+// which are u_y on each platen (for the reactions); the neck gauge; the cell's u and ε̄ shapes.
+void GradientDamageSolver::Impl::setup_dof_maps() {
+  const types::global_dof_index n = dof_handler.n_dofs();
+  is_nonlocal_dof.assign(n, false);
+  is_uy_dof.assign(n, false);
+  std::vector<Point<2>> points(n);
+  DoFTools::map_dofs_to_support_points(MappingQ1<2>(), dof_handler, points);
+  support_y.assign(n, 0.0);
+  for (types::global_dof_index i = 0; i < n; ++i) support_y[i] = points[i][1];
+  top_y_dof.assign(n, false);
+  bottom_y_dof.assign(n, false);
+  std::vector<types::global_dof_index> indices(fe.n_dofs_per_cell()), face_dofs(fe.n_dofs_per_face());
+  for (const auto& cell : dof_handler.active_cell_iterators()) {
+    cell->get_dof_indices(indices);
+    for (unsigned i = 0; i < fe.n_dofs_per_cell(); ++i) {
+      const unsigned component = fe.system_to_component_index(i).first;
+      is_nonlocal_dof[indices[i]] = component == 2;
+      is_uy_dof[indices[i]] = component == 1;
     }
-    increment_constraints.close();
+    for (const auto& face : cell->face_iterators())
+      if (face->at_boundary() && (face->boundary_id() == top || face->boundary_id() == bottom)) {
+        face->get_dof_indices(face_dofs);
+        for (unsigned i = 0; i < fe.n_dofs_per_face(); ++i)
+          if (fe.face_system_to_component_index(i).first == 1)
+            (face->boundary_id() == top ? top_y_dof : bottom_y_dof)[face_dofs[i]] = true;
+      }
+  }
+  const double gauge = scene.geometry.notch ? scene.geometry.notch->height : 0.4 * scene.geometry.height;
+  neck_above = uy_dof_near(0.5 * scene.geometry.height + gauge);
+  neck_below = uy_dof_near(0.5 * scene.geometry.height - gauge);
+  top_indicator.reinit(n);
+  for (types::global_dof_index i = 0; i < n; ++i) top_indicator(i) = top_y_dof[i] ? 1.0 : 0.0;
+  is_platen_dof.assign(n, false);
+  for (types::global_dof_index i = 0; i < n; ++i)
+    is_platen_dof[i] = increment_constraints.is_constrained(i) && !hanging.is_constrained(i);
+  for (unsigned i = 0; i < fe.n_dofs_per_cell(); ++i)
+    (fe.system_to_component_index(i).first < 2 ? u_shapes : nonlocal_shapes).push_back(i);
+}
 
-    DynamicSparsityPattern dsp(dof_handler.n_dofs());
-    DoFTools::make_sparsity_pattern(dof_handler, dsp, increment_constraints, false);
-    sparsity.copy_from(dsp);
-    tangent.reinit(sparsity);
-    if (path_controlled || dynamic) {
-      DynamicSparsityPattern full_dsp(dof_handler.n_dofs());
-      DoFTools::make_sparsity_pattern(dof_handler, full_dsp);
-      full_sparsity.copy_from(full_dsp);
-    }
-    if (path_controlled) full_tangent.reinit(full_sparsity);
-    for (auto* v : {&solution, &committed_solution, &residual, &full_residual, &committed_full_residual,
-                    &dissipation_gradient, &velocity, &acceleration, &iterate_acceleration, &inertia_field, &line_start})
-      v->reinit(dof_handler.n_dofs());
-    for (auto& v : bordered) v.reinit(dof_handler.n_dofs());
-    for (unsigned i = 0; i < fe.n_dofs_per_cell(); ++i)
-      (fe.system_to_component_index(i).first < 2 ? u_shapes : nonlocal_shapes).push_back(i);
-    if (dynamic) assemble_mass_matrix();
-
-    projection_dofs.reinit(triangulation);
-    projection_dofs.distribute_dofs(projection_fe);
-    projection_constraints.clear();
-    DoFTools::make_hanging_node_constraints(projection_dofs, projection_constraints);
-    projection_constraints.close();
-    {
-      DynamicSparsityPattern p(projection_dofs.n_dofs());
-      DoFTools::make_sparsity_pattern(projection_dofs, p, projection_constraints, false);
-      projection_sparsity.copy_from(p);
-      projection_mass.reinit(projection_sparsity);
-      FEValues<2> v(projection_fe, quadrature, update_values | update_JxW_values);
-      FullMatrix<double> local(projection_fe.n_dofs_per_cell(), projection_fe.n_dofs_per_cell());
-      std::vector<types::global_dof_index> dofs(projection_fe.n_dofs_per_cell());
-      for (const auto& cell : projection_dofs.active_cell_iterators()) {
-        v.reinit(cell);
-        local = 0.0;
-        for (unsigned q = 0; q < quadrature.size(); ++q)
-          for (unsigned i = 0; i < local.m(); ++i)
-            for (unsigned j = 0; j < local.n(); ++j) local(i, j) += v.shape_value(i, q) * v.shape_value(j, q) * v.JxW(q);
-        cell->get_dof_indices(dofs);
-        projection_constraints.distribute_local_to_global(local, dofs, projection_mass);
+// σ0 = σ_c·1 at every point, p_c0 from the scene's field: one value per point, seeded, in
+// active-cell order and q order within a cell (keep it: heterogeneous scenes depend on it).
+void GradientDamageSolver::Impl::setup_quadrature_history() {
+  quadrature_history.initialize(triangulation.begin_active(), triangulation.end(), quadrature.size());
+  const std::vector<double> pc0 = scene::preconsolidation_field(scene, triangulation.n_active_cells() * quadrature.size());
+  cell_history.assign(triangulation.n_active_cells(), {});
+  FEValues<2> values(fe, quadrature, update_quadrature_points | update_JxW_values);
+  std::size_t drawn = 0;
+  for (const auto& cell : dof_handler.active_cell_iterators()) {
+    values.reinit(cell);
+    auto& points = cell_history[cell->active_cell_index()] = quadrature_history.get_data(cell);
+    for (unsigned q = 0; q < quadrature.size(); ++q) {
+      PointHistory& point = *points[q];
+      point.weight = values.JxW(q);
+      point.committed = point.iterate = material::initial_state(parameters, scene.loading.confining, pc0[drawn++]);
+      if (custom.stiffness_scale) {
+        const Point<2>& x = values.quadrature_point(q);
+        point.stiffness_scale = custom.stiffness_scale(x[0], x[1]);
       }
     }
+  }
+}
 
-    // Which dofs are ε̄, and which are u_y on each platen (for the reactions).
-    is_nonlocal_dof.assign(dof_handler.n_dofs(), false);
-    is_uy_dof.assign(dof_handler.n_dofs(), false);
-    support_y.assign(dof_handler.n_dofs(), 0.0);
-    {
-      std::vector<Point<2>> points(dof_handler.n_dofs());
-      DoFTools::map_dofs_to_support_points(MappingQ1<2>(), dof_handler, points);
-      for (types::global_dof_index i = 0; i < points.size(); ++i) support_y[i] = points[i][1];
-    }
-    top_y_dof.assign(dof_handler.n_dofs(), false);
-    bottom_y_dof.assign(dof_handler.n_dofs(), false);
-    std::vector<types::global_dof_index> indices(fe.n_dofs_per_cell());
-    for (const auto& cell : dof_handler.active_cell_iterators()) {
-      cell->get_dof_indices(indices);
-      for (unsigned i = 0; i < fe.n_dofs_per_cell(); ++i) {
-        const unsigned component = fe.system_to_component_index(i).first;
-        is_nonlocal_dof[indices[i]] = component == 2;
-        is_uy_dof[indices[i]] = component == 1;
+// M = ∫ ρ φ_i·φ_j over the u shapes, unconstrained: E_kin = ½ vᵀMv.
+void GradientDamageSolver::Impl::assemble_mass_matrix() {
+  mass_matrix.reinit(full_sparsity);
+  FEValues<2> v(fe, quadrature, update_values | update_JxW_values);
+  FullMatrix<double> local(fe.n_dofs_per_cell(), fe.n_dofs_per_cell());
+  std::vector<types::global_dof_index> dofs(fe.n_dofs_per_cell());
+  for (const auto& cell : dof_handler.active_cell_iterators()) {
+    v.reinit(cell);
+    local = 0.0;
+    for (unsigned q = 0; q < quadrature.size(); ++q)
+      for (const unsigned i : u_shapes)
+        for (const unsigned j : u_shapes)
+          local(i, j) += density * (v[displacement].value(i, q) * v[displacement].value(j, q)) * v.JxW(q);
+    cell->get_dof_indices(dofs);
+    mass_matrix.add(dofs, local);
+  }
+}
+
+// u_x of the bottom vertex nearest x = 0 (vertex dofs of the system: u_x, u_y, then ε̄).
+types::global_dof_index GradientDamageSolver::Impl::pinned_x_dof() const {
+  double best = INFINITY;
+  types::global_dof_index pin = 0;
+  for (const auto& cell : dof_handler.active_cell_iterators())
+    for (unsigned v = 0; v < cell->n_vertices(); ++v)
+      if (std::abs(cell->vertex(v)[1]) < 1e-9 * scene.geometry.height && std::abs(cell->vertex(v)[0]) < best) {
+        best = std::abs(cell->vertex(v)[0]);
+        pin = cell->vertex_dof_index(v, 0);
       }
-      for (const auto& face : cell->face_iterators())
-        if (face->at_boundary() && (face->boundary_id() == top || face->boundary_id() == bottom)) {
-          std::vector<types::global_dof_index> face_dofs(fe.n_dofs_per_face());
-          face->get_dof_indices(face_dofs);
-          for (unsigned i = 0; i < fe.n_dofs_per_face(); ++i)
-            if (fe.face_system_to_component_index(i).first == 1)
-              (face->boundary_id() == top ? top_y_dof : bottom_y_dof)[face_dofs[i]] = true;
-        }
-    }
+  return pin;
+}
 
-    const double gauge = scene.geometry.notch ? scene.geometry.notch->height : 0.4 * scene.geometry.height;
-    neck_above = uy_dof_near(0.5 * scene.geometry.height + gauge);
-    neck_below = uy_dof_near(0.5 * scene.geometry.height - gauge);
-    top_indicator.reinit(dof_handler.n_dofs());
-    for (types::global_dof_index i = 0; i < top_indicator.size(); ++i) top_indicator(i) = top_y_dof[i] ? 1.0 : 0.0;
-    is_platen_dof.assign(dof_handler.n_dofs(), false);
-    for (types::global_dof_index i = 0; i < is_platen_dof.size(); ++i)
-      is_platen_dof[i] = increment_constraints.is_constrained(i) && !hanging.is_constrained(i);
-
-    // History: σ0 = σ_c·1 at every point, p_c0 from the scene's field (seeded, in point order).
-    const std::size_t points = triangulation.n_active_cells() * quadrature.size();
-    history.clear();
-    history.reserve(points);
-    stiffness_scale.assign(points, 1.0);
-    point_weight.clear();
-    const std::vector<double> pc0 = scene::preconsolidation_field(scene, points);
-    FEValues<2> values(fe, quadrature, update_quadrature_points | update_JxW_values);
-    for (const auto& cell : dof_handler.active_cell_iterators()) {
-      values.reinit(cell);
-      for (unsigned q = 0; q < quadrature.size(); ++q) {
-        point_weight.push_back(values.JxW(q));
-        history.push_back(material::initial_state(parameters, scene.loading.confining, pc0[history.size()]));
-        if (custom.stiffness_scale) {
-          const Point<2>& x = values.quadrature_point(q);
-          stiffness_scale[history.size() - 1] = custom.stiffness_scale(x[0], x[1]);
-        }
+// u_y of the vertex nearest (0, y): the ends of the neck gauge.
+types::global_dof_index GradientDamageSolver::Impl::uy_dof_near(double y) const {
+  double best = INFINITY;
+  types::global_dof_index dof = 0;
+  for (const auto& cell : dof_handler.active_cell_iterators())
+    for (unsigned v = 0; v < cell->n_vertices(); ++v)
+      if (const double d = cell->vertex(v).distance(Point<2>(0.0, y)); d < best) {
+        best = d;
+        dof = cell->vertex_dof_index(v, 1);
       }
-    }
-    iterate = history;
-  }
+  return dof;
+}
 
-  // M = ∫ ρ φ_i·φ_j over the u shapes, unconstrained: E_kin = ½ vᵀMv.
-  void assemble_mass_matrix() {
-    mass_matrix.reinit(full_sparsity);
-    FEValues<2> v(fe, quadrature, update_values | update_JxW_values);
-    FullMatrix<double> local(fe.n_dofs_per_cell(), fe.n_dofs_per_cell());
-    std::vector<types::global_dof_index> dofs(fe.n_dofs_per_cell());
-    for (const auto& cell : dof_handler.active_cell_iterators()) {
-      v.reinit(cell);
-      local = 0.0;
-      for (unsigned q = 0; q < quadrature.size(); ++q)
-        for (const unsigned i : u_shapes)
-          for (const unsigned j : u_shapes)
-            local(i, j) += density * (v[displacement].value(i, q) * v[displacement].value(j, q)) * v.JxW(q);
-      cell->get_dof_indices(dofs);
-      mass_matrix.add(dofs, local);
-    }
-  }
+template <class F>
+void GradientDamageSolver::Impl::for_each_point(F&& f) const {
+  for (const auto& points : cell_history)
+    for (const auto& point : points) f(*point);
+}
 
-  // The committed step's energies (energy.hpp) and, in dynamics, v_n+1 = v_n + Δt[(1 − γ)a_n +
-  // γ a_n+1] (the platens' at their speed) and a_n+1.
-  void commit_step() {
-    const double F0 = committed_full_residual * top_indicator, F = full_residual * top_indicator;
-    energy.external += 0.5 * (F0 + F) * (top_displacement - committed_top_displacement);
-    for (std::size_t p = 0; p < history.size(); ++p) {
-      const material::StepEnergy e = material::step_energy(parameters_at(p), options.degradation, history[p], iterate[p],
-                                                           scene.loading.confining);
-      energy.plastic += point_weight[p] * e.plastic;
-      energy.damage += point_weight[p] * e.damage;
-      energy.confinement += point_weight[p] * e.confinement;
-    }
-    if (!dynamic) return;
-    for (types::global_dof_index i = 0; i < velocity.size(); ++i)
-      velocity(i) = is_platen_dof[i] ? (top_y_dof[i] ? -platen_velocity : 0.0)
-                    : is_nonlocal_dof[i]
-                        ? 0.0
-                        : velocity(i) + step_time * ((1.0 - integrator.gamma) * acceleration(i) +
-                                                     integrator.gamma * iterate_acceleration(i));
-    acceleration = iterate_acceleration;
-    dynamic_time += step_time;
-  }
+material::Parameters GradientDamageSolver::Impl::parameters_at(const PointHistory& point) const {
+  material::Parameters p = parameters;
+  p.E *= point.stiffness_scale;
+  return p;
+}
 
-  // u_x of the bottom vertex nearest x = 0 (vertex dofs of the system: u_x, u_y, then ε̄).
-  types::global_dof_index pinned_x_dof() const {
-    double best = INFINITY;
-    types::global_dof_index pin = 0;
-    for (const auto& cell : dof_handler.active_cell_iterators())
-      for (unsigned v = 0; v < cell->n_vertices(); ++v)
-        if (std::abs(cell->vertex(v)[1]) < 1e-9 * scene.geometry.height && std::abs(cell->vertex(v)[0]) < best) {
-          best = std::abs(cell->vertex(v)[0]);
-          pin = cell->vertex_dof_index(v, 0);
-        }
-    return pin;
-  }
+// The viscous damage regularisation: κ relaxes towards ε̄ with time τ, implicit in time,
+// κ_n+1 = κ_n + (ε̄ − κ_n)·Δt/(τ + Δt) while ε̄ > κ_n; τ = 0 is the rate-independent law.
+double GradientDamageSolver::Impl::relaxed(double nonlocal, double kappa_n, double& slope) const {
+  slope = 1.0;
+  if (settings.viscous_time <= 0.0 || nonlocal <= kappa_n) return nonlocal;
+  slope = dt / (settings.viscous_time + dt);
+  return kappa_n + (nonlocal - kappa_n) * slope;
+}
 
-  material::Parameters parameters_at(std::size_t point) const {
-    material::Parameters p = parameters;
-    p.E *= stiffness_scale[point];
-    return p;
-  }
-
-  // The viscous damage regularisation: κ relaxes towards ε̄ with time τ, implicit in time,
-  // κ_n+1 = κ_n + (ε̄ − κ_n)·Δt/(τ + Δt) while ε̄ > κ_n; τ = 0 is the rate-independent law.
-  double relaxed(double nonlocal, double kappa_n, double& slope) const {
-    slope = 1.0;
-    if (settings.viscous_time <= 0.0 || nonlocal <= kappa_n) return nonlocal;
-    slope = dt / (settings.viscous_time + dt);
-    return kappa_n + (nonlocal - kappa_n) * slope;
-  }
-
-  struct PointResult {
-    material::Update update;
-    double source = 0.0;
-    Mandel dsource_dstrain = Mandel::Zero();  // ∂ε_eq/∂ε (Mandel, so contraction is a dot product)
-    double dsource_dnonlocal = 0.0;
-    Mandel dstress_dnonlocal = Mandel::Zero();
-  };
-
-  // One quadrature point: the shared material update at (ε, ε̄) and the derivatives the coupled
-  // tangent needs. Local models take ε̄ = ε_eq of the driver's strain at this iterate.
-  PointResult evaluate_point(std::size_t point, const Tensor2& strain, double nonlocal_field) const {
-    const material::Parameters p = parameters_at(point);
-    const material::State& n = history[point];
-    PointResult r;
-    if (!options.damage) {
-      r.update = material::update(p, options, n, strain, 0.0, true);
-      return r;
-    }
-    if (!gradient) {
-      // Local: ε̄ = ε_eq of the driver's strain before the update; its derivative enters the
-      // tangent directly (as the material-point driver does).
-      const material::DrivingStrain eq = material::equivalent_strain_before_update(p, options, n, strain);
-      double slope;
-      const double kappa_input = relaxed(eq.value, n.kappa, slope);
-      r.update = material::update(p, options, n, strain, kappa_input, true);
-      r.update.tangent += slope * r.update.dstress_dnonlocal * eq.dstrain.transpose();
-      r.source = eq.value;
-      return r;
-    }
-    double slope;
-    const double kappa_input = relaxed(nonlocal_field, n.kappa, slope);
-    r.update = material::update(p, options, n, strain, kappa_input, true);
-    r.dstress_dnonlocal = slope * r.update.dstress_dnonlocal;
-    // ε_eq of this iterate (of εᵖ_n+1 for the plastic driver: fully implicit, docs/model.md §5).
-    const material::DrivingStrain eq = material::equivalent_strain_after_update(p, options, n, r.update);
-    r.source = eq.value;
-    r.dsource_dstrain = eq.dstrain;
-    r.dsource_dnonlocal = slope * eq.dnonlocal;
+// One quadrature point: the shared material update at (ε, ε̄) and the derivatives the coupled
+// tangent needs. Local models take ε̄ = ε_eq of the driver's strain at this iterate.
+GradientDamageSolver::Impl::PointResult GradientDamageSolver::Impl::evaluate_point(const PointHistory& point,
+                                                                                   const Tensor2& strain,
+                                                                                   double nonlocal_field) const {
+  const material::Parameters p = parameters_at(point);
+  const material::State& n = point.committed;
+  PointResult r;
+  if (!options.damage) {
+    r.update = material::update(p, options, n, strain, 0.0, true);
     return r;
   }
-
-  // What one quadrature point gives R and K before the shape functions (docs/model.md §5): the
-  // stress of R_u, generalized-α's (1 − α_f)(σ_n+1 − σ_c·1) + α_f(σ_n − σ_c·1) in dynamics, and
-  // the inertia ρ((1 − α_m)a_n+1 + α_m a_n) with its derivative; the reactions take σ_n+1 and
-  // ρ a_n+1, the state at t_n+1.
-  struct PointTerms {
-    PointResult r;
-    Mandel stress = Mandel::Zero(), reaction_stress = Mandel::Zero();
-    double force_weight = 1.0;  // ∂(stress of R_u)/∂σ_n+1 = 1 − α_f
-    Tensor<1, 2> inertia, reaction_inertia;
-    double mass_coefficient = 0.0;  // ρ(1 − α_m)/(β Δt²) = ∂inertia/∂u
-    Mandel elastic_strain = Mandel::Zero(), dissipation_rate = Mandel::Zero();
-  };
-
-  // Per assembly thread (step-44's ScratchData): FEValues, the fields at the cell's points and the
-  // shape functions at the current point.
-  struct ScratchData {
-    FEValues<2> values;
-    std::vector<SymmetricTensor<2, 2>> strains;
-    std::vector<double> nonlocal_values;
-    std::vector<Tensor<1, 2>> nonlocal_gradients, inertia, accelerations;
-    std::vector<Mandel> B;                // sym∇φ_i embedded in 3×3 (Mandel) of the u shapes
-    std::vector<Tensor<1, 2>> N, grad_w;  // φ_i of u; ∇w_i of ε̄
-    std::vector<double> w;                // w_i of ε̄
-    ScratchData(const FiniteElement<2>& fe, const Quadrature<2>& q)
-        : values(fe, q, update_values | update_gradients | update_JxW_values),
-          strains(q.size()),
-          nonlocal_values(q.size()),
-          nonlocal_gradients(q.size()),
-          inertia(q.size()),
-          accelerations(q.size()),
-          B(fe.n_dofs_per_cell(), Mandel::Zero()),
-          N(fe.n_dofs_per_cell()),
-          grad_w(fe.n_dofs_per_cell()),
-          w(fe.n_dofs_per_cell(), 0.0) {}
-    ScratchData(const ScratchData& o) : ScratchData(o.values.get_fe(), o.values.get_quadrature()) {}
-  };
-
-  // One cell's contribution (step-44's PerTaskData): −R and K, the reactions' part, and why the
-  // material update failed, if it did.
-  struct PerTaskData {
-    FullMatrix<double> matrix;
-    Vector<double> rhs, reaction, dissipation_gradient;
-    std::vector<types::global_dof_index> indices;
-    bool failed = false;
-    material::UpdateStatus status = material::UpdateStatus::ok;
-    Point<2> where;
-    double material_seconds = 0.0;  // of the cell's point updates
-    explicit PerTaskData(unsigned n) : matrix(n, n), rhs(n), reaction(n), dissipation_gradient(n), indices(n) {}
-  };
-
-  PointTerms point_terms(std::size_t point, const ScratchData& s, unsigned q) const {
-    PointTerms t;
-    const double sigma_c = scene.loading.confining;
-    t.r = evaluate_point(point, embed(s.strains[q]), gradient ? s.nonlocal_values[q] : 0.0);
-    if (t.r.update.status != material::UpdateStatus::ok) return t;
-    const material::State& next = t.r.update.state;
-    t.reaction_stress = material::to_mandel(next.stress - sigma_c * Tensor2::Identity());
-    t.stress = t.reaction_stress;
-    t.elastic_strain = material::to_mandel(next.elastic_strain);
-    if (dynamic) {
-      const double af = integrator.alpha_f;
-      t.force_weight = 1.0 - af;
-      t.stress = t.force_weight * t.reaction_stress +
-                 af * material::to_mandel(history[point].stress - sigma_c * Tensor2::Identity());
-      t.inertia = density * s.inertia[q];
-      t.reaction_inertia = density * s.accelerations[q];
-      t.mass_coefficient = density * (1.0 - integrator.alpha_m) / (integrator.beta * step_time * step_time);
-    }
-    // ∂(σ_c V − Ψ)/∂ε with ∂Ψ/∂ε ≈ εᵉ:C_t (σ when elastic): the part of the dissipation's
-    // derivative that plastic flow makes first order. Only the dissipation control needs it.
-    if (dissipation_controlled)
-      t.dissipation_rate = material::to_mandel(sigma_c * Tensor2::Identity()) - t.r.update.tangent.transpose() * t.elastic_strain;
-    return t;
+  if (!gradient) {
+    // Local: ε̄ = ε_eq of the driver's strain before the update; its derivative enters the
+    // tangent directly (as the material-point driver does).
+    const material::DrivingStrain eq = material::equivalent_strain_before_update(p, options, n, strain);
+    double slope;
+    const double kappa_input = relaxed(eq.value, n.kappa, slope);
+    r.update = material::update(p, options, n, strain, kappa_input, true);
+    r.update.tangent += slope * r.update.dstress_dnonlocal * eq.dstrain.transpose();
+    r.source = eq.value;
+    return r;
   }
+  double slope;
+  const double kappa_input = relaxed(nonlocal_field, n.kappa, slope);
+  r.update = material::update(p, options, n, strain, kappa_input, true);
+  r.dstress_dnonlocal = slope * r.update.dstress_dnonlocal;
+  // ε_eq of this iterate (of εᵖ_n+1 for the plastic driver: fully implicit, docs/model.md §5).
+  const material::DrivingStrain eq = material::equivalent_strain_after_update(p, options, n, r.update);
+  r.source = eq.value;
+  r.dsource_dstrain = eq.dstrain;
+  r.dsource_dnonlocal = slope * eq.dnonlocal;
+  return r;
+}
 
-  // The shape functions of point q: B_i and φ_i of the u dofs, w_i and ∇w_i of the ε̄ dofs.
-  void shape_functions_at(ScratchData& s, unsigned q) const {
-    for (const unsigned i : u_shapes) {
-      s.B[i] = material::to_mandel(embed(s.values[displacement].symmetric_gradient(i, q)));
-      s.N[i] = s.values[displacement].value(i, q);
-    }
-    for (const unsigned i : nonlocal_shapes) {
-      s.w[i] = s.values[nonlocal].value(i, q);
-      s.grad_w[i] = s.values[nonlocal].gradient(i, q);
-    }
+GradientDamageSolver::Impl::PointTerms GradientDamageSolver::Impl::point_terms(const PointHistory& point,
+                                                                             const ScratchData& s, unsigned q) const {
+  PointTerms t;
+  const double sigma_c = scene.loading.confining;
+  t.r = evaluate_point(point, embed(s.strains[q]), gradient ? s.nonlocal_values[q] : 0.0);
+  if (t.r.update.status != material::UpdateStatus::ok) return t;
+  const material::State& next = t.r.update.state;
+  t.reaction_stress = material::to_mandel(next.stress - sigma_c * Tensor2::Identity());
+  t.stress = t.reaction_stress;
+  t.elastic_strain = material::to_mandel(next.elastic_strain);
+  if (dynamic) {
+    const double af = integrator.alpha_f;
+    t.force_weight = 1.0 - af;
+    t.stress = t.force_weight * t.reaction_stress +
+               af * material::to_mandel(point.committed.stress - sigma_c * Tensor2::Identity());
+    t.inertia = density * s.inertia[q];
+    t.reaction_inertia = density * s.accelerations[q];
+    t.mass_coefficient = density * (1.0 - integrator.alpha_m) / (integrator.beta * step_time * step_time);
   }
+  // ∂(σ_c V − Ψ)/∂ε with ∂Ψ/∂ε ≈ εᵉ:C_t (σ when elastic): the part of the dissipation's
+  // derivative that plastic flow makes first order. Only the dissipation control needs it.
+  if (dissipation_controlled)
+    t.dissipation_rate = material::to_mandel(sigma_c * Tensor2::Identity()) - t.r.update.tangent.transpose() * t.elastic_strain;
+  return t;
+}
 
-  // The rows of u: −R_u = −∫ [sym∇v : stress + v·inertia], the reactions' +R_u at t_n+1, and
-  //  K_uu = ∂R_u/∂u = ∫ (1 − α_f) sym∇φ_i : C_t : sym∇φ_j + ρ(1 − α_m)/(β Δt²) φ_i·φ_j,
-  //  K_uē = ∂R_u/∂ε̄ = ∫ (1 − α_f) sym∇φ_i : ∂σ/∂ε̄ w_j.
-  void add_displacement_rows(const PointTerms& t, const ScratchData& s, double JxW, PerTaskData& c) const {
-    for (const unsigned i : u_shapes) {
-      c.rhs(i) -= (s.B[i].dot(t.stress) + s.N[i] * t.inertia) * JxW;
-      c.reaction(i) += (s.B[i].dot(t.reaction_stress) + s.N[i] * t.reaction_inertia) * JxW;
-      if (dissipation_controlled) c.dissipation_gradient(i) += s.B[i].dot(t.dissipation_rate) * JxW;
-      const Mandel c_i = t.force_weight * (t.r.update.tangent.transpose() * s.B[i]);
-      for (const unsigned j : u_shapes)
-        c.matrix(i, j) += (c_i.dot(s.B[j]) + t.mass_coefficient * (s.N[i] * s.N[j])) * JxW;
-      const double k_ue = t.force_weight * s.B[i].dot(t.r.dstress_dnonlocal) * JxW;
-      for (const unsigned j : nonlocal_shapes) c.matrix(i, j) += k_ue * s.w[j];
-    }
+// R and K of the coupled system at the iterate; false (with why) when a material update fails.
+bool GradientDamageSolver::Impl::assemble(std::string& failure) {
+  TimerOutput::Scope phase(timer, "assembly");
+  tangent = 0.0;
+  if (path_controlled) full_tangent = 0.0;
+  residual = 0.0;
+  full_residual = 0.0;
+  if (dissipation_controlled) dissipation_gradient = 0.0;
+  if (dynamic) iterate_kinematics();
+  bool failed = false;
+  WorkStream::run(
+      dof_handler.begin_active(), dof_handler.end(),
+      [this](const auto& cell, ScratchData& s, PerTaskData& c) { assemble_one_cell(cell, s, c); },
+      [&](const PerTaskData& c) { copy_local_to_global(c, failed, failure); }, ScratchData(fe, quadrature),
+      PerTaskData(fe.n_dofs_per_cell()));
+  return !failed;
+}
+
+// a_n+1 of the iterate from Newmark's u_n+1 = u_n + Δt v_n + Δt²[(½ − β)a_n + β a_n+1], and
+// generalized-α's (1 − α_m)a_n+1 + α_m a_n. The platens move at constant speed: a = 0 there.
+void GradientDamageSolver::Impl::iterate_kinematics() {
+  const double b = integrator.beta, dt = step_time;
+  for (types::global_dof_index i = 0; i < solution.size(); ++i) {
+    const bool moving = !is_nonlocal_dof[i] && !is_platen_dof[i];
+    iterate_acceleration(i) =
+        moving ? (solution(i) - committed_solution(i) - dt * velocity(i)) / (b * dt * dt) - (0.5 - b) / b * acceleration(i)
+               : 0.0;
+    inertia_field(i) = (1.0 - integrator.alpha_m) * iterate_acceleration(i) + integrator.alpha_m * acceleration(i);
   }
+}
 
-  // The rows of ε̄: −R_ε̄ = −∫ [w(ε̄ − ε_eq) + l² ∇w·∇ε̄], and
-  //  K_ēu = ∂R_ε̄/∂u = −∫ w_i ∂ε_eq/∂ε : sym∇φ_j,
-  //  K_ēē = ∂R_ε̄/∂ε̄ = ∫ w_i w_j (1 − ∂ε_eq/∂ε̄) + l² ∇w_i·∇w_j.
-  void add_nonlocal_rows(const PointTerms& t, const ScratchData& s, unsigned q, double JxW, PerTaskData& c) const {
-    for (const unsigned i : nonlocal_shapes) {
-      const double w_i = s.w[i];
-      // −∂Ψ/∂ε̄ = −½ εᵉ:∂σ/∂ε̄ (secant damage): the energy damage growth releases.
-      if (dissipation_controlled) c.dissipation_gradient(i) -= 0.5 * t.elastic_strain.dot(t.r.dstress_dnonlocal) * w_i * JxW;
-      c.rhs(i) -= (w_i * (s.nonlocal_values[q] - t.r.source) + l2 * s.grad_w[i] * s.nonlocal_gradients[q]) * JxW;
-      for (const unsigned j : u_shapes) c.matrix(i, j) -= w_i * t.r.dsource_dstrain.dot(s.B[j]) * JxW;
-      for (const unsigned j : nonlocal_shapes)
-        c.matrix(i, j) += (w_i * s.w[j] * (1.0 - t.r.dsource_dnonlocal) + l2 * s.grad_w[i] * s.grad_w[j]) * JxW;
-    }
-  }
-
-  // The fields of the iterate at the cell's points: strain, ε̄ and its gradient, the inertia.
-  void fields_at_points(ScratchData& s) const {
-    s.values[displacement].get_function_symmetric_gradients(solution, s.strains);
-    if (gradient) {
-      s.values[nonlocal].get_function_values(solution, s.nonlocal_values);
-      s.values[nonlocal].get_function_gradients(solution, s.nonlocal_gradients);
-    }
-    if (dynamic) {
-      s.values[displacement].get_function_values(inertia_field, s.inertia);
-      s.values[displacement].get_function_values(iterate_acceleration, s.accelerations);
-    }
-  }
-
-  // step-44's assemble_one_cell: the material update at every point (into `iterate`) and the
-  // cell's −R and K.
-  void assemble_one_cell(const typename DoFHandler<2>::active_cell_iterator& cell, ScratchData& s, PerTaskData& c) {
-    s.values.reinit(cell);
-    cell->get_dof_indices(c.indices);
-    c.matrix = 0.0;
-    c.rhs = 0.0;
-    c.reaction = 0.0;
-    if (dissipation_controlled) c.dissipation_gradient = 0.0;
-    c.failed = false;
-    c.material_seconds = 0.0;
-    fields_at_points(s);
-    for (unsigned q = 0; q < quadrature.size(); ++q) {
-      const std::size_t point = cell->active_cell_index() * quadrature.size() + q;
-      const auto update_start = std::chrono::steady_clock::now();
-      const PointTerms t = point_terms(point, s, q);
-      c.material_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - update_start).count();
-      if (t.r.update.status != material::UpdateStatus::ok) {
-        c.failed = true;
-        c.status = t.r.update.status;
-        c.where = cell->center();
-        return;
-      }
-      iterate[point] = t.r.update.state;
-      shape_functions_at(s, q);
-      const double JxW = s.values.JxW(q);
-      add_displacement_rows(t, s, JxW, c);
-      add_nonlocal_rows(t, s, q, JxW, c);
-    }
-  }
-
-  // step-44's copy_local_to_global: the constrained system, and the unconstrained residual for the
-  // reactions (and the path controls).
-  void copy_local_to_global(const PerTaskData& c, bool& failed, std::string& failure) {
-    material_seconds += c.material_seconds;
-    material_updates += quadrature.size();
-    if (c.failed) {
-      if (!failed)
-        failure = std::string(c.status == material::UpdateStatus::invalid_input ? "non-finite strain"
-                                                                                : "return mapping did not converge") +
-                  " in the cell at (" + std::to_string(c.where[0]) + ", " + std::to_string(c.where[1]) + ") m";
-      failed = true;
+// step-44's assemble_one_cell: the material update at every point (into its `iterate`) and the
+// cell's −R and K.
+void GradientDamageSolver::Impl::assemble_one_cell(const typename DoFHandler<2>::active_cell_iterator& cell,
+                                                   ScratchData& s, PerTaskData& c) {
+  s.values.reinit(cell);
+  cell->get_dof_indices(c.indices);
+  c.matrix = 0.0;
+  c.rhs = 0.0;
+  c.reaction = 0.0;
+  if (dissipation_controlled) c.dissipation_gradient = 0.0;
+  c.failed = false;
+  c.material_seconds = 0.0;
+  fields_at_points(s);
+  const std::vector<std::shared_ptr<PointHistory>>& points = cell_history[cell->active_cell_index()];
+  for (unsigned q = 0; q < quadrature.size(); ++q) {
+    PointHistory& point = *points[q];
+    const auto update_start = std::chrono::steady_clock::now();
+    const PointTerms t = point_terms(point, s, q);
+    c.material_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - update_start).count();
+    if (t.r.update.status != material::UpdateStatus::ok) {
+      c.failed = true;
+      c.status = t.r.update.status;
+      c.where = cell->center();
       return;
     }
-    increment_constraints.distribute_local_to_global(c.matrix, c.rhs, c.indices, tangent, residual);
-    for (unsigned i = 0; i < c.indices.size(); ++i) full_residual(c.indices[i]) += c.reaction(i);
-    if (dissipation_controlled)
-      for (unsigned i = 0; i < c.indices.size(); ++i) dissipation_gradient(c.indices[i]) += c.dissipation_gradient(i);
-    if (path_controlled) full_tangent.add(c.indices, c.matrix);
+    point.iterate = t.r.update.state;
+    shape_functions_at(s, q);
+    const double JxW = s.values.JxW(q);
+    add_displacement_rows(t, s, JxW, c);
+    add_nonlocal_rows(t, s, q, JxW, c);
   }
+}
 
-  // R and K of the coupled system at the iterate; false (with why) when a material update fails.
-  bool assemble(std::string& failure) {
-    TimerOutput::Scope phase(timer, "assembly");
-    tangent = 0.0;
-    if (path_controlled) full_tangent = 0.0;
-    residual = 0.0;
-    full_residual = 0.0;
-    if (dissipation_controlled) dissipation_gradient = 0.0;
-    if (dynamic) iterate_kinematics();
-    bool failed = false;
-    WorkStream::run(
-        dof_handler.begin_active(), dof_handler.end(),
-        [this](const auto& cell, ScratchData& s, PerTaskData& c) { assemble_one_cell(cell, s, c); },
-        [&](const PerTaskData& c) { copy_local_to_global(c, failed, failure); }, ScratchData(fe, quadrature),
-        PerTaskData(fe.n_dofs_per_cell()));
-    return !failed;
+// The fields of the iterate at the cell's points: strain, ε̄ and its gradient, the inertia.
+void GradientDamageSolver::Impl::fields_at_points(ScratchData& s) const {
+  s.values[displacement].get_function_symmetric_gradients(solution, s.strains);
+  if (gradient) {
+    s.values[nonlocal].get_function_values(solution, s.nonlocal_values);
+    s.values[nonlocal].get_function_gradients(solution, s.nonlocal_gradients);
   }
+  if (dynamic) {
+    s.values[displacement].get_function_values(inertia_field, s.inertia);
+    s.values[displacement].get_function_values(iterate_acceleration, s.accelerations);
+  }
+}
 
-  // a_n+1 of the iterate from Newmark's u_n+1 = u_n + Δt v_n + Δt²[(½ − β)a_n + β a_n+1], and
-  // generalized-α's (1 − α_m)a_n+1 + α_m a_n. The platens move at constant speed: a = 0 there.
-  void iterate_kinematics() {
-    const double b = integrator.beta, dt = step_time;
-    for (types::global_dof_index i = 0; i < solution.size(); ++i) {
-      const bool moving = !is_nonlocal_dof[i] && !is_platen_dof[i];
-      iterate_acceleration(i) =
-          moving ? (solution(i) - committed_solution(i) - dt * velocity(i)) / (b * dt * dt) - (0.5 - b) / b * acceleration(i)
-                 : 0.0;
-      inertia_field(i) = (1.0 - integrator.alpha_m) * iterate_acceleration(i) + integrator.alpha_m * acceleration(i);
+// The shape functions of point q: B_i and φ_i of the u dofs, w_i and ∇w_i of the ε̄ dofs.
+void GradientDamageSolver::Impl::shape_functions_at(ScratchData& s, unsigned q) const {
+  for (const unsigned i : u_shapes) {
+    s.B[i] = material::to_mandel(embed(s.values[displacement].symmetric_gradient(i, q)));
+    s.N[i] = s.values[displacement].value(i, q);
+  }
+  for (const unsigned i : nonlocal_shapes) {
+    s.w[i] = s.values[nonlocal].value(i, q);
+    s.grad_w[i] = s.values[nonlocal].gradient(i, q);
+  }
+}
+
+// The rows of u: −R_u = −∫ [sym∇v : stress + v·inertia], the reactions' +R_u at t_n+1, and
+//  K_uu = ∂R_u/∂u = ∫ (1 − α_f) sym∇φ_i : C_t : sym∇φ_j + ρ(1 − α_m)/(β Δt²) φ_i·φ_j,
+//  K_uē = ∂R_u/∂ε̄ = ∫ (1 − α_f) sym∇φ_i : ∂σ/∂ε̄ w_j.
+void GradientDamageSolver::Impl::add_displacement_rows(const PointTerms& t, const ScratchData& s, double JxW, PerTaskData& c) const {
+  for (const unsigned i : u_shapes) {
+    c.rhs(i) -= (s.B[i].dot(t.stress) + s.N[i] * t.inertia) * JxW;
+    c.reaction(i) += (s.B[i].dot(t.reaction_stress) + s.N[i] * t.reaction_inertia) * JxW;
+    if (dissipation_controlled) c.dissipation_gradient(i) += s.B[i].dot(t.dissipation_rate) * JxW;
+    const Mandel c_i = t.force_weight * (t.r.update.tangent.transpose() * s.B[i]);
+    for (const unsigned j : u_shapes)
+      c.matrix(i, j) += (c_i.dot(s.B[j]) + t.mass_coefficient * (s.N[i] * s.N[j])) * JxW;
+    const double k_ue = t.force_weight * s.B[i].dot(t.r.dstress_dnonlocal) * JxW;
+    for (const unsigned j : nonlocal_shapes) c.matrix(i, j) += k_ue * s.w[j];
+  }
+}
+
+// The rows of ε̄: −R_ε̄ = −∫ [w(ε̄ − ε_eq) + l² ∇w·∇ε̄], and
+//  K_ēu = ∂R_ε̄/∂u = −∫ w_i ∂ε_eq/∂ε : sym∇φ_j,
+//  K_ēē = ∂R_ε̄/∂ε̄ = ∫ w_i w_j (1 − ∂ε_eq/∂ε̄) + l² ∇w_i·∇w_j.
+void GradientDamageSolver::Impl::add_nonlocal_rows(const PointTerms& t, const ScratchData& s, unsigned q, double JxW, PerTaskData& c) const {
+  for (const unsigned i : nonlocal_shapes) {
+    const double w_i = s.w[i];
+    // −∂Ψ/∂ε̄ = −½ εᵉ:∂σ/∂ε̄ (secant damage): the energy damage growth releases.
+    if (dissipation_controlled) c.dissipation_gradient(i) -= 0.5 * t.elastic_strain.dot(t.r.dstress_dnonlocal) * w_i * JxW;
+    c.rhs(i) -= (w_i * (s.nonlocal_values[q] - t.r.source) + l2 * s.grad_w[i] * s.nonlocal_gradients[q]) * JxW;
+    for (const unsigned j : u_shapes) c.matrix(i, j) -= w_i * t.r.dsource_dstrain.dot(s.B[j]) * JxW;
+    for (const unsigned j : nonlocal_shapes)
+      c.matrix(i, j) += (w_i * s.w[j] * (1.0 - t.r.dsource_dnonlocal) + l2 * s.grad_w[i] * s.grad_w[j]) * JxW;
+  }
+}
+
+// step-44's copy_local_to_global: the constrained system, and the unconstrained residual for the
+// reactions (and the path controls).
+void GradientDamageSolver::Impl::copy_local_to_global(const PerTaskData& c, bool& failed, std::string& failure) {
+  material_seconds += c.material_seconds;
+  material_updates += quadrature.size();
+  if (c.failed) {
+    if (!failed)
+      failure = std::string(c.status == material::UpdateStatus::invalid_input ? "non-finite strain"
+                                                                              : "return mapping did not converge") +
+                " in the cell at (" + std::to_string(c.where[0]) + ", " + std::to_string(c.where[1]) + ") m";
+    failed = true;
+    return;
+  }
+  increment_constraints.distribute_local_to_global(c.matrix, c.rhs, c.indices, tangent, residual);
+  for (unsigned i = 0; i < c.indices.size(); ++i) full_residual(c.indices[i]) += c.reaction(i);
+  if (dissipation_controlled)
+    for (unsigned i = 0; i < c.indices.size(); ++i) dissipation_gradient(c.indices[i]) += c.dissipation_gradient(i);
+  if (path_controlled) full_tangent.add(c.indices, c.matrix);
+}
+
+// Displacement control, quasi-static or one generalized-α time step of Δt = |Δu|/v_platen:
+// Newton with a backtracking line search, converged when both residuals are below the
+// tolerance times those of the predictor.
+NewtonReport GradientDamageSolver::Impl::newton(double uy) {
+  NewtonReport report;
+  if (dynamic) step_time = std::abs(uy - committed_top_displacement) / platen_velocity;
+  top_displacement = uy;
+  apply_platen_displacement(uy);
+  if (!assemble(report.failure)) return report;
+  Convergence c = residual_norms();
+  c.reference_u = std::max(c.u, c.reference_u);
+  c.reference_nonlocal = std::max(c.nonlocal, c.reference_nonlocal);
+  c.record(report, 0);
+  for (int it = 1; it <= settings.max_iterations; ++it) {
+    if (!c.finite()) {
+      report.failure = "non-finite residual";
+      return report;
+    }
+    if (!factorise(report)) return report;
+    Vector<double> increment(residual);
+    solve_increment(increment);
+    if (!line_search(increment, c, report)) return report;
+    c.record(report, it);
+    if (c.within(settings.newton_tolerance)) {
+      report.converged = true;
+      return report;
     }
   }
+  report.failure = "no convergence in " + std::to_string(settings.max_iterations) + " iterations";
+  return report;
+}
 
-  // The Newton residual of an iterate and its convergence, shared by the Newton loops: ‖R_u‖ and
-  // ‖R_ε̄‖ over the free dofs (different units), each against its reference of the step.
-  struct Convergence {
-    double u = 0.0, nonlocal = 0.0;              // of the iterate
-    double reference_u = 1.0, reference_nonlocal = 1.0;
-    double merit() const { return std::hypot(u / reference_u, nonlocal / reference_nonlocal); }
-    bool finite() const { return std::isfinite(u) && std::isfinite(nonlocal); }
-    bool within(double tolerance) const { return u <= tolerance * reference_u && nonlocal <= tolerance * reference_nonlocal; }
-    void record(NewtonReport& report, int iteration) const {
-      report.residuals.push_back(u / reference_u);
-      report.nonlocal_residuals.push_back(nonlocal / reference_nonlocal);
-      report.iterations = iteration;
+// The predictor adds the homogeneous field (0, Δu·y/H) of the platen increment to every u_y, so
+// the first iterate is not a strain concentrated in the top row of cells; then the platen
+// values are set exactly.
+void GradientDamageSolver::Impl::apply_platen_displacement(double uy) {
+  TimerOutput::Scope phase(timer, "constraints");
+  const double increment = uy - committed_top_displacement, H = scene.geometry.height;
+  for (types::global_dof_index i = 0; i < solution.size(); ++i)
+    if (is_uy_dof[i]) solution(i) = committed_solution(i) + increment * support_y[i] / H;
+  const bool bonded = scene.loading.contact == scene::PlatenContact::bonded;
+  std::map<types::global_dof_index, double> values;
+  const ComponentMask all = fe.component_mask(displacement);
+  const ComponentMask y_only = fe.component_mask(FEValuesExtractors::Scalar(1));
+  Functions::ZeroFunction<2> zero(3);
+  VectorTools::interpolate_boundary_values(dof_handler, bottom, zero, values, bonded ? all : y_only);
+  Functions::ConstantFunction<2> moved(std::vector<double>{0.0, uy, 0.0});
+  VectorTools::interpolate_boundary_values(dof_handler, top, moved, values, bonded ? all : y_only);
+  for (const auto& [dof, value] : values) solution(dof) = value;
+  hanging.distribute(solution);
+}
+
+// Backtracking on the residual (Armijo's test on the merit ‖R‖ with halving, at most
+// max_line_search_cuts): the full Newton step where it reduces the residual, else the largest
+// fraction 1/2^k that does; a failed material update counts as no reduction. The last fraction
+// is taken even without reduction (Newton may still recover), its iterate assembled.
+bool GradientDamageSolver::Impl::line_search(const Vector<double>& step, Convergence& c, NewtonReport& report) {
+  static constexpr int max_line_search_cuts = 4;
+  line_start = solution;
+  const double merit = c.merit();
+  double fraction = 1.0;
+  for (int cut = 0;; ++cut, fraction *= 0.5) {
+    solution = line_start;
+    solution.add(fraction, step);
+    std::string failure;
+    const bool assembled = assemble(failure);
+    if (assembled) {
+      const Convergence trial = residual_norms();
+      c.u = trial.u, c.nonlocal = trial.nonlocal;
+      if ((c.finite() && c.merit() <= (1.0 - 1e-4 * fraction) * merit) || cut == max_line_search_cuts) {
+        report.line_search_cuts += cut;
+        return true;
+      }
+    } else if (cut == max_line_search_cuts) {
+      report.failure = failure;
+      return false;
     }
-  };
-
-  // ‖R_u‖ and ‖R_ε̄‖ of the assembled residual, against the floors of a step that starts in
-  // equilibrium (a force of 1e-12 E·W, a field of 1e-6 κ0·W·H).
-  Convergence residual_norms() const {
-    Convergence c;
-    for (types::global_dof_index i = 0; i < residual.size(); ++i) {
-      if (increment_constraints.is_constrained(i)) continue;
-      (is_nonlocal_dof[i] ? c.nonlocal : c.u) += residual(i) * residual(i);
-    }
-    c.u = std::sqrt(c.u), c.nonlocal = std::sqrt(c.nonlocal);
-    c.reference_u = 1e-12 * parameters.E * scene.geometry.width;
-    c.reference_nonlocal = 1e-6 * parameters.kappa0 * scene.geometry.width * scene.geometry.height;
-    return c;
   }
+}
 
-  // The predictor adds the homogeneous field (0, Δu·y/H) of the platen increment to every u_y, so
-  // the first iterate is not a strain concentrated in the top row of cells; then the platen
-  // values are set exactly.
-  void apply_platen_displacement(double uy) {
-    TimerOutput::Scope phase(timer, "constraints");
-    const double increment = uy - committed_top_displacement, H = scene.geometry.height;
-    for (types::global_dof_index i = 0; i < solution.size(); ++i)
-      if (is_uy_dof[i]) solution(i) = committed_solution(i) + increment * support_y[i] / H;
-    const bool bonded = scene.loading.contact == scene::PlatenContact::bonded;
-    std::map<types::global_dof_index, double> values;
-    const ComponentMask all = fe.component_mask(displacement);
-    const ComponentMask y_only = fe.component_mask(FEValuesExtractors::Scalar(1));
-    Functions::ZeroFunction<2> zero(3);
-    VectorTools::interpolate_boundary_values(dof_handler, bottom, zero, values, bonded ? all : y_only);
-    Functions::ConstantFunction<2> moved(std::vector<double>{0.0, uy, 0.0});
-    VectorTools::interpolate_boundary_values(dof_handler, top, moved, values, bonded ? all : y_only);
-    for (const auto& [dof, value] : values) solution(dof) = value;
-    hanging.distribute(solution);
+// ‖R_u‖ and ‖R_ε̄‖ of the assembled residual, against the floors of a step that starts in
+// equilibrium (a force of 1e-12 E·W, a field of 1e-6 κ0·W·H).
+GradientDamageSolver::Impl::Convergence GradientDamageSolver::Impl::residual_norms() const {
+  Convergence c;
+  for (types::global_dof_index i = 0; i < residual.size(); ++i) {
+    if (increment_constraints.is_constrained(i)) continue;
+    (is_nonlocal_dof[i] ? c.nonlocal : c.u) += residual(i) * residual(i);
   }
+  c.u = std::sqrt(c.u), c.nonlocal = std::sqrt(c.nonlocal);
+  c.reference_u = 1e-12 * parameters.E * scene.geometry.width;
+  c.reference_nonlocal = 1e-6 * parameters.kappa0 * scene.geometry.width * scene.geometry.height;
+  return c;
+}
 
-  // Displacement control, quasi-static or one generalized-α time step of Δt = |Δu|/v_platen:
-  // Newton with a backtracking line search, converged when both residuals are below the
-  // tolerance times those of the predictor.
-  NewtonReport newton(double uy) {
-    NewtonReport report;
-    if (dynamic) step_time = std::abs(uy - committed_top_displacement) / platen_velocity;
-    top_displacement = uy;
-    apply_platen_displacement(uy);
-    if (!assemble(report.failure)) return report;
+// UMFPACK of the constrained tangent; a singular one ends the Newton loop with its diagnostic.
+bool GradientDamageSolver::Impl::factorise(NewtonReport& report) {
+  TimerOutput::Scope phase(timer, "factorisation");
+  try {
+    factorisation.factorise(tangent);
+  } catch (const std::exception& e) {
+    report.failure = std::string("singular tangent (UMFPACK): ") + e.what();
+    return false;
+  }
+  return true;
+}
+
+// x = K⁻¹x with the last factorisation, then the constrained dofs of the increment set.
+void GradientDamageSolver::Impl::solve_increment(Vector<double>& x) {
+  {
+    TimerOutput::Scope phase(timer, "solve");
+    factorisation.solve(x);
+  }
+  TimerOutput::Scope phase(timer, "constraints");
+  increment_constraints.distribute(x);
+}
+
+// Path-following steps: the platen displacement λ becomes an unknown and one scalar constraint
+// g(a, λ) = 0 closes the system, solved by a bordered Newton with one factorisation:
+// K x1 = −R, K x2 = −K_full·w (w: the top u_y dofs), δλ = −(g + g_a·x1)/(g_a·x2 + g_λ).
+//  - dissipation: the step dissipates Δτ, g = dissipation_of_iterate − Δτ, linearised with
+//    ∂Ψ/∂ε ≈ εᵉ:C_t (dissipation_gradient), so g_a ≈ ½Δλ ∂F/∂a + ∂(σ_c V − Ψ)/∂a and
+//    g_λ ≈ ½(F0 + F) + the same over the top platen's dofs;
+//  - neck (indirect displacement control, de Borst 1987): the shortening across the neck,
+//    u_y(below) − u_y(above), takes a prescribed value; it keeps growing through a snap-back.
+NewtonReport GradientDamageSolver::Impl::newton_constrained(bool dissipation, double target) {
+  NewtonReport report;
+  const double lambda0 = committed_top_displacement;
+  solution = committed_solution;
+  if (!assemble(report.failure)) return report;
+  const double F0 = full_residual * top_indicator;
+  double lambda = lambda0;
+  Convergence reference;
+  for (int it = 0; it <= settings.max_iterations; ++it) {
+    if (it > 0 && !assemble(report.failure)) return report;
     Convergence c = residual_norms();
-    c.reference_u = std::max(c.u, c.reference_u);
-    c.reference_nonlocal = std::max(c.nonlocal, c.reference_nonlocal);
-    c.record(report, 0);
-    for (int it = 1; it <= settings.max_iterations; ++it) {
-      if (!c.finite()) {
-        report.failure = "non-finite residual";
-        return report;
-      }
-      if (!factorise(report)) return report;
-      Vector<double> increment(residual);
-      solve_increment(increment);
-      if (!line_search(increment, c, report)) return report;
-      c.record(report, it);
-      if (c.within(settings.newton_tolerance)) {
-        report.converged = true;
-        return report;
-      }
+    const double F = full_residual * top_indicator;
+    top_displacement = lambda;
+    const double g = dissipation ? dissipation_of_iterate(F0, F) - target
+                                 : solution(neck_below) - solution(neck_above) - target;
+    if (it == 0) {
+      reference.reference_u = std::max({c.u, c.reference_u, std::abs(F0) * 1e-3});
+      reference.reference_nonlocal = std::max(c.nonlocal, c.reference_nonlocal);
     }
-    report.failure = "no convergence in " + std::to_string(settings.max_iterations) + " iterations";
-    return report;
-  }
-
-  // Backtracking on the residual (Armijo's test on the merit ‖R‖ with halving, at most
-  // max_line_search_cuts): the full Newton step where it reduces the residual, else the largest
-  // fraction 1/2^k that does; a failed material update counts as no reduction. The last fraction
-  // is taken even without reduction (Newton may still recover), its iterate assembled.
-  bool line_search(const Vector<double>& step, Convergence& c, NewtonReport& report) {
-    static constexpr int max_line_search_cuts = 4;
-    line_start = solution;
-    const double merit = c.merit();
-    double fraction = 1.0;
-    for (int cut = 0;; ++cut, fraction *= 0.5) {
-      solution = line_start;
-      solution.add(fraction, step);
-      std::string failure;
-      const bool assembled = assemble(failure);
-      if (assembled) {
-        const Convergence trial = residual_norms();
-        c.u = trial.u, c.nonlocal = trial.nonlocal;
-        if ((c.finite() && c.merit() <= (1.0 - 1e-4 * fraction) * merit) || cut == max_line_search_cuts) {
-          report.line_search_cuts += cut;
-          return true;
-        }
-      } else if (cut == max_line_search_cuts) {
-        report.failure = failure;
-        return false;
-      }
+    // The committed state is in equilibrium: as the displacement Newton measures against its
+    // predictor's residual, this one measures against that of its first step (else the
+    // tolerance asks for 1e-12|F0|, below the rounding of a strongly softened bar).
+    if (it == 1) reference.reference_u = std::max(reference.reference_u, c.u);
+    c.reference_u = reference.reference_u, c.reference_nonlocal = reference.reference_nonlocal;
+    c.record(report, it);
+    if (!c.finite() || !std::isfinite(g)) {
+      report.failure = "non-finite residual";
+      return report;
     }
-  }
-
-  // UMFPACK of the constrained tangent; a singular one ends the Newton loop with its diagnostic.
-  bool factorise(NewtonReport& report) {
-    TimerOutput::Scope phase(timer, "factorisation");
-    try {
-      factorisation.factorise(tangent);
-    } catch (const std::exception& e) {
-      report.failure = std::string("singular tangent (UMFPACK): ") + e.what();
-      return false;
+    if (it > 0 && c.within(settings.newton_tolerance) && std::abs(g) <= 1e-6 * std::abs(target)) {
+      report.converged = true;
+      return report;
     }
-    return true;
+    if (it == settings.max_iterations) break;
+    if (!factorise(report)) return report;
+    if (!bordered_step(dissipation, g, F0, F, lambda, report)) return report;
   }
+  report.failure = "no convergence in " + std::to_string(settings.max_iterations) + " iterations";
+  return report;
+}
 
-  // x = K⁻¹x with the last factorisation, then the constrained dofs of the increment set.
-  void solve_increment(Vector<double>& x) {
-    {
-      TimerOutput::Scope phase(timer, "solve");
-      factorisation.solve(x);
-    }
-    TimerOutput::Scope phase(timer, "constraints");
-    increment_constraints.distribute(x);
+// One bordered Newton correction of (a, λ) for the constraint value g, with the factorised
+// tangent; false when the constraint has no derivative.
+bool GradientDamageSolver::Impl::bordered_step(bool dissipation, double g, double F0, double F, double& lambda, NewtonReport& report) {
+  const double lambda0 = committed_top_displacement;
+  Vector<double>& k = bordered[0];
+  Vector<double>& h = bordered[1];
+  Vector<double>& x1 = bordered[2];
+  Vector<double>& x2 = bordered[3];
+  full_tangent.vmult(k, top_indicator);  // ∂R/∂λ
+  x1 = residual;
+  solve_increment(x1);
+  x2 = k;
+  x2 *= -1.0;
+  increment_constraints.set_zero(x2);
+  solve_increment(x2);
+  double ga_x1, ga_x2, g_lambda;
+  if (dissipation) {
+    full_tangent.Tvmult(h, top_indicator);  // ∂F/∂a
+    h *= 0.5 * (lambda - lambda0);
+    h += dissipation_gradient;
+    ga_x1 = h * x1, ga_x2 = h * x2;
+    g_lambda = 0.5 * (F0 + F) + top_indicator * h;
+  } else {
+    ga_x1 = x1(neck_below) - x1(neck_above), ga_x2 = x2(neck_below) - x2(neck_above);
+    g_lambda = 0.0;
   }
+  const double denominator = ga_x2 + g_lambda;
+  if (denominator == 0.0 || !std::isfinite(denominator)) {
+    report.failure = "the path constraint has no derivative";
+    return false;
+  }
+  // The bordered step with an approximate g_a can overshoot: at most one initial load step of
+  // platen travel per iteration, the whole correction scaled alike.
+  double dlambda = -(g + ga_x1) / denominator, scale = 1.0;
+  // An iterate where no damage grows (the committed one: ε̄ = κ) has the unloading tangent, and
+  // an elastic step dissipates nothing to first order: the denominator is rounding and so is
+  // the step's sign. Unloading would stay elastic and Newton would cycle there; step the way
+  // the platen force works, which loads.
+  if (dissipation && std::abs(denominator) <= 1e-8 * std::abs(F0) && dlambda * F0 < 0.0) dlambda = -dlambda;
+  const double largest = settings.initial_step * scene.geometry.height;
+  if (std::abs(dlambda) > largest) scale = largest / std::abs(dlambda), dlambda *= scale;
+  solution.add(scale, x1, dlambda, x2);
+  solution.add(dlambda, top_indicator);
+  lambda += dlambda;
+  hanging.distribute(solution);
+  return true;
+}
 
-  // Energy dissipated from the committed state to the iterate (Verhoosel, Remmers & Gutiérrez
-  // 2009, the general form for dissipative materials): the work of the platen beyond the
-  // confinement, ½(F0 + F)Δλ (trapezoidal, exact in an elastic step), plus the confining
-  // pressure's work σ_c·ΔV on the volume change, minus the change of the stored energy ½σ:εᵉ.
-  // Zero for elastic loading and unloading alike, so it grows only by plastic flow or damage.
-  double dissipation_of_iterate(double F0, double F) const {
-    double volume_change = 0.0, stored = 0.0;
-    for (std::size_t p = 0; p < history.size(); ++p) {
-      const material::State &a = iterate[p], &b = history[p];
-      volume_change += point_weight[p] * (a.strain.trace() - b.strain.trace());
-      stored += point_weight[p] * 0.5 *
-                ((a.stress.array() * a.elastic_strain.array()).sum() - (b.stress.array() * b.elastic_strain.array()).sum());
-    }
-    return 0.5 * (F0 + F) * (top_displacement - committed_top_displacement) +
-           scene.loading.confining * volume_change - stored;
-  }
+// Energy dissipated from the committed state to the iterate (Verhoosel, Remmers & Gutiérrez
+// 2009, the general form for dissipative materials): the work of the platen beyond the
+// confinement, ½(F0 + F)Δλ (trapezoidal, exact in an elastic step), plus the confining
+// pressure's work σ_c·ΔV on the volume change, minus the change of the stored energy ½σ:εᵉ.
+// Zero for elastic loading and unloading alike, so it grows only by plastic flow or damage.
+double GradientDamageSolver::Impl::dissipation_of_iterate(double F0, double F) const {
+  double volume_change = 0.0, stored = 0.0;
+  for_each_point([&](const PointHistory& point) {
+    const material::State &a = point.iterate, &b = point.committed;
+    volume_change += point.weight * (a.strain.trace() - b.strain.trace());
+    stored += point.weight * 0.5 *
+              ((a.stress.array() * a.elastic_strain.array()).sum() - (b.stress.array() * b.elastic_strain.array()).sum());
+  });
+  return 0.5 * (F0 + F) * (top_displacement - committed_top_displacement) +
+         scene.loading.confining * volume_change - stored;
+}
 
-  // Path-following steps: the platen displacement λ becomes an unknown and one scalar constraint
-  // g(a, λ) = 0 closes the system, solved by a bordered Newton with one factorisation:
-  // K x1 = −R, K x2 = −K_full·w (w: the top u_y dofs), δλ = −(g + g_a·x1)/(g_a·x2 + g_λ).
-  //  - dissipation: the step dissipates Δτ, g = dissipation_of_iterate − Δτ, linearised with
-  //    ∂Ψ/∂ε ≈ εᵉ:C_t (dissipation_gradient), so g_a ≈ ½Δλ ∂F/∂a + ∂(σ_c V − Ψ)/∂a and
-  //    g_λ ≈ ½(F0 + F) + the same over the top platen's dofs;
-  //  - neck (indirect displacement control, de Borst 1987): the shortening across the neck,
-  //    u_y(below) − u_y(above), takes a prescribed value; it keeps growing through a snap-back.
-  NewtonReport newton_constrained(bool dissipation, double target) {
-    NewtonReport report;
-    const double lambda0 = committed_top_displacement;
-    solution = committed_solution;
-    if (!assemble(report.failure)) return report;
-    const double F0 = full_residual * top_indicator;
-    double lambda = lambda0;
-    Convergence reference;
-    for (int it = 0; it <= settings.max_iterations; ++it) {
-      if (it > 0 && !assemble(report.failure)) return report;
-      Convergence c = residual_norms();
-      const double F = full_residual * top_indicator;
-      top_displacement = lambda;
-      const double g = dissipation ? dissipation_of_iterate(F0, F) - target
-                                   : solution(neck_below) - solution(neck_above) - target;
-      if (it == 0) {
-        reference.reference_u = std::max({c.u, c.reference_u, std::abs(F0) * 1e-3});
-        reference.reference_nonlocal = std::max(c.nonlocal, c.reference_nonlocal);
-      }
-      // The committed state is in equilibrium: as the displacement Newton measures against its
-      // predictor's residual, this one measures against that of its first step (else the
-      // tolerance asks for 1e-12|F0|, below the rounding of a strongly softened bar).
-      if (it == 1) reference.reference_u = std::max(reference.reference_u, c.u);
-      c.reference_u = reference.reference_u, c.reference_nonlocal = reference.reference_nonlocal;
-      c.record(report, it);
-      if (!c.finite() || !std::isfinite(g)) {
-        report.failure = "non-finite residual";
-        return report;
-      }
-      if (it > 0 && c.within(settings.newton_tolerance) && std::abs(g) <= 1e-6 * std::abs(target)) {
-        report.converged = true;
-        return report;
-      }
-      if (it == settings.max_iterations) break;
-      if (!factorise(report)) return report;
-      if (!bordered_step(dissipation, g, F0, F, lambda, report)) return report;
-    }
-    report.failure = "no convergence in " + std::to_string(settings.max_iterations) + " iterations";
-    return report;
-  }
+// The step's energies first (they compare the committed state with the iterate), then every
+// point's iterate becomes its committed state.
+void GradientDamageSolver::Impl::commit() {
+  commit_step();
+  for_each_point([](PointHistory& point) { point.commit(); });
+  committed_solution = solution;
+  committed_full_residual = full_residual;
+  committed_top_displacement = top_displacement;
+  time += dt;
+}
 
-  // One bordered Newton correction of (a, λ) for the constraint value g, with the factorised
-  // tangent; false when the constraint has no derivative.
-  bool bordered_step(bool dissipation, double g, double F0, double F, double& lambda, NewtonReport& report) {
-    const double lambda0 = committed_top_displacement;
-    Vector<double>& k = bordered[0];
-    Vector<double>& h = bordered[1];
-    Vector<double>& x1 = bordered[2];
-    Vector<double>& x2 = bordered[3];
-    full_tangent.vmult(k, top_indicator);  // ∂R/∂λ
-    x1 = residual;
-    solve_increment(x1);
-    x2 = k;
-    x2 *= -1.0;
-    increment_constraints.set_zero(x2);
-    solve_increment(x2);
-    double ga_x1, ga_x2, g_lambda;
-    if (dissipation) {
-      full_tangent.Tvmult(h, top_indicator);  // ∂F/∂a
-      h *= 0.5 * (lambda - lambda0);
-      h += dissipation_gradient;
-      ga_x1 = h * x1, ga_x2 = h * x2;
-      g_lambda = 0.5 * (F0 + F) + top_indicator * h;
-    } else {
-      ga_x1 = x1(neck_below) - x1(neck_above), ga_x2 = x2(neck_below) - x2(neck_above);
-      g_lambda = 0.0;
-    }
-    const double denominator = ga_x2 + g_lambda;
-    if (denominator == 0.0 || !std::isfinite(denominator)) {
-      report.failure = "the path constraint has no derivative";
-      return false;
-    }
-    // The bordered step with an approximate g_a can overshoot: at most one initial load step of
-    // platen travel per iteration, the whole correction scaled alike.
-    double dlambda = -(g + ga_x1) / denominator, scale = 1.0;
-    // An iterate where no damage grows (the committed one: ε̄ = κ) has the unloading tangent, and
-    // an elastic step dissipates nothing to first order: the denominator is rounding and so is
-    // the step's sign. Unloading would stay elastic and Newton would cycle there; step the way
-    // the platen force works, which loads.
-    if (dissipation && std::abs(denominator) <= 1e-8 * std::abs(F0) && dlambda * F0 < 0.0) dlambda = -dlambda;
-    const double largest = settings.initial_step * scene.geometry.height;
-    if (std::abs(dlambda) > largest) scale = largest / std::abs(dlambda), dlambda *= scale;
-    solution.add(scale, x1, dlambda, x2);
-    solution.add(dlambda, top_indicator);
-    lambda += dlambda;
-    hanging.distribute(solution);
-    return true;
-  }
+// The committed step's energies (energy.hpp) and, in dynamics, v_n+1 = v_n + Δt[(1 − γ)a_n +
+// γ a_n+1] (the platens' at their speed) and a_n+1.
+void GradientDamageSolver::Impl::commit_step() {
+  const double F0 = committed_full_residual * top_indicator, F = full_residual * top_indicator;
+  energy.external += 0.5 * (F0 + F) * (top_displacement - committed_top_displacement);
+  for_each_point([&](const PointHistory& point) {
+    const material::StepEnergy e = material::step_energy(parameters_at(point), options.degradation, point.committed,
+                                                         point.iterate, scene.loading.confining);
+    energy.plastic += point.weight * e.plastic;
+    energy.damage += point.weight * e.damage;
+    energy.confinement += point.weight * e.confinement;
+  });
+  if (!dynamic) return;
+  for (types::global_dof_index i = 0; i < velocity.size(); ++i)
+    velocity(i) = is_platen_dof[i] ? (top_y_dof[i] ? -platen_velocity : 0.0)
+                  : is_nonlocal_dof[i]
+                      ? 0.0
+                      : velocity(i) + step_time * ((1.0 - integrator.gamma) * acceleration(i) +
+                                                   integrator.gamma * iterate_acceleration(i));
+  acceleration = iterate_acceleration;
+  dynamic_time += step_time;
+}
 
-  // u_y of the vertex nearest (0, y): the ends of the neck gauge.
-  types::global_dof_index uy_dof_near(double y) const {
-    double best = INFINITY;
-    types::global_dof_index dof = 0;
-    for (const auto& cell : dof_handler.active_cell_iterators())
-      for (unsigned v = 0; v < cell->n_vertices(); ++v)
-        if (const double d = cell->vertex(v).distance(Point<2>(0.0, y)); d < best) {
-          best = d;
-          dof = cell->vertex_dof_index(v, 1);
-        }
-    return dof;
-  }
+void GradientDamageSolver::Impl::reject() {
+  solution = committed_solution;
+  for_each_point([](PointHistory& point) { point.reject(); });
+  top_displacement = committed_top_displacement;
+}
 
-  // L2 projection of a quadrature-point quantity onto continuous Q1 nodal values.
-  Vector<double> project(const std::function<double(const material::State&)>& f) const {
-    Vector<double> rhs(projection_dofs.n_dofs()), nodal(projection_dofs.n_dofs());
-    FEValues<2> v(projection_fe, quadrature, update_values | update_JxW_values);
-    Vector<double> local(projection_fe.n_dofs_per_cell());
-    std::vector<types::global_dof_index> dofs(projection_fe.n_dofs_per_cell());
-    for (const auto& cell : projection_dofs.active_cell_iterators()) {
-      v.reinit(cell);
-      local = 0.0;
-      const std::size_t first = cell->active_cell_index() * quadrature.size();
-      for (unsigned q = 0; q < quadrature.size(); ++q)
-        for (unsigned i = 0; i < local.size(); ++i) local(i) += v.shape_value(i, q) * f(history[first + q]) * v.JxW(q);
-      cell->get_dof_indices(dofs);
-      projection_constraints.distribute_local_to_global(local, dofs, rhs);
-    }
-    SolverControl control(1000, 1e-14 * rhs.l2_norm() + 1e-300);
-    SolverCG<Vector<double>> cg(control);
-    PreconditionSSOR<SparseMatrix<double>> ssor;
-    ssor.initialize(projection_mass, 1.2);
-    cg.solve(projection_mass, nodal, rhs, ssor);
-    projection_constraints.distribute(nodal);
-    return nodal;
-  }
+// The checkpoint's history: a vector of the committed states in active-cell/q order, the
+// archive bytes of the hand-indexed vector it replaced (so older checkpoints still read).
+std::vector<material::State> GradientDamageSolver::Impl::committed_states() const {
+  std::vector<material::State> states;
+  states.reserve(triangulation.n_active_cells() * quadrature.size());
+  for_each_point([&](const PointHistory& point) { states.push_back(point.committed); });
+  return states;
+}
 
-  static const std::vector<std::pair<std::string, std::function<double(const material::State&)>>>& output_fields() {
-    static const std::vector<std::pair<std::string, std::function<double(const material::State&)>>> fields = {
-        {"damage", [](const material::State& s) { return s.damage; }},
-        {"kappa", [](const material::State& s) { return s.kappa; }},
-        {"pc", [](const material::State& s) { return s.pc; }},
-        {"eps_acc_p", [](const material::State& s) { return s.accumulated_plastic_strain; }},
-        {"stress_xx", [](const material::State& s) { return s.stress(0, 0); }},
-        {"stress_yy", [](const material::State& s) { return s.stress(1, 1); }},
-        {"stress_zz", [](const material::State& s) { return s.stress(2, 2); }},
-        {"stress_xy", [](const material::State& s) { return s.stress(0, 1); }}};
-    return fields;
-  }
+void GradientDamageSolver::Impl::restore_states(const std::vector<material::State>& states) {
+  std::size_t next = 0;
+  for_each_point([&](PointHistory& point) { point.committed = point.iterate = states[next++]; });
+}
 
-  // Cell values of the state (averages over the cell's points) for output and sampling.
-  double cell_average(const typename Triangulation<2>::active_cell_iterator& cell,
-                      const std::function<double(const material::State&)>& f) const {
-    double sum = 0.0;
-    for (unsigned q = 0; q < quadrature.size(); ++q) sum += f(history[cell->active_cell_index() * quadrature.size() + q]);
-    return sum / double(quadrature.size());
+// L2 projection of a quadrature-point quantity onto continuous Q1 nodal values.
+Vector<double> GradientDamageSolver::Impl::project(const std::function<double(const material::State&)>& f) const {
+  Vector<double> rhs(projection_dofs.n_dofs()), nodal(projection_dofs.n_dofs());
+  FEValues<2> v(projection_fe, quadrature, update_values | update_JxW_values);
+  Vector<double> local(projection_fe.n_dofs_per_cell());
+  std::vector<types::global_dof_index> dofs(projection_fe.n_dofs_per_cell());
+  for (const auto& cell : projection_dofs.active_cell_iterators()) {
+    v.reinit(cell);
+    local = 0.0;
+    const std::vector<std::shared_ptr<PointHistory>>& points = cell_history[cell->active_cell_index()];
+    for (unsigned q = 0; q < quadrature.size(); ++q)
+      for (unsigned i = 0; i < local.size(); ++i) local(i) += v.shape_value(i, q) * f(points[q]->committed) * v.JxW(q);
+    cell->get_dof_indices(dofs);
+    projection_constraints.distribute_local_to_global(local, dofs, rhs);
   }
+  SolverControl control(1000, 1e-14 * rhs.l2_norm() + 1e-300);
+  SolverCG<Vector<double>> cg(control);
+  PreconditionSSOR<SparseMatrix<double>> ssor;
+  ssor.initialize(projection_mass, 1.2);
+  cg.solve(projection_mass, nodal, rhs, ssor);
+  projection_constraints.distribute(nodal);
+  return nodal;
+}
 
-  typename Triangulation<2>::active_cell_iterator cell_around(double x, double y) const {
-    return GridTools::find_active_cell_around_point(triangulation, Point<2>(x, y));
-  }
-};
+const std::vector<std::pair<std::string, std::function<double(const material::State&)>>>&
+GradientDamageSolver::Impl::output_fields() {
+  static const std::vector<std::pair<std::string, std::function<double(const material::State&)>>> fields = {
+      {"damage", [](const material::State& s) { return s.damage; }},
+      {"kappa", [](const material::State& s) { return s.kappa; }},
+      {"pc", [](const material::State& s) { return s.pc; }},
+      {"eps_acc_p", [](const material::State& s) { return s.accumulated_plastic_strain; }},
+      {"stress_xx", [](const material::State& s) { return s.stress(0, 0); }},
+      {"stress_yy", [](const material::State& s) { return s.stress(1, 1); }},
+      {"stress_zz", [](const material::State& s) { return s.stress(2, 2); }},
+      {"stress_xy", [](const material::State& s) { return s.stress(0, 1); }}};
+  return fields;
+}
+
+// Cell values of the state (averages over the cell's points) for output and sampling.
+double GradientDamageSolver::Impl::cell_average(const typename Triangulation<2>::active_cell_iterator& cell,
+                                                const std::function<double(const material::State&)>& f) const {
+  double sum = 0.0;
+  for (const auto& point : cell_history[cell->active_cell_index()]) sum += f(point->committed);
+  return sum / double(quadrature.size());
+}
+
+typename Triangulation<2>::active_cell_iterator GradientDamageSolver::Impl::cell_around(double x, double y) const {
+  return GridTools::find_active_cell_around_point(triangulation, Point<2>(x, y));
+}
 
 GradientDamageSolver::GradientDamageSolver(const scene::Scene& scene, Customisation custom)
     : impl_(std::make_unique<Impl>(scene, std::move(custom))) {}
@@ -1030,29 +1163,18 @@ double GradientDamageSolver::step_dissipation() const {
   return m.dissipation_of_iterate(m.committed_full_residual * m.top_indicator, m.full_residual * m.top_indicator);
 }
 
-void GradientDamageSolver::commit() {
-  impl_->commit_step();
-  impl_->history = impl_->iterate;
-  impl_->committed_solution = impl_->solution;
-  impl_->committed_full_residual = impl_->full_residual;
-  impl_->committed_top_displacement = impl_->top_displacement;
-  impl_->time += impl_->dt;
-}
+void GradientDamageSolver::commit() { impl_->commit(); }
 
-void GradientDamageSolver::reject() {
-  impl_->solution = impl_->committed_solution;
-  impl_->iterate = impl_->history;
-  impl_->top_displacement = impl_->committed_top_displacement;
-}
+void GradientDamageSolver::reject() { impl_->reject(); }
 
 std::string GradientDamageSolver::committed_state() const {
   const Impl& m = *impl_;
   std::ostringstream bytes;
   {
     boost::archive::binary_oarchive archive(bytes);
-    archive << m.committed_solution << m.committed_full_residual << m.committed_top_displacement << m.history
-            << m.velocity << m.acceleration << m.dynamic_time << m.energy.external << m.energy.plastic << m.energy.damage
-            << m.energy.confinement;
+    archive << m.committed_solution << m.committed_full_residual << m.committed_top_displacement
+            << m.committed_states() << m.velocity << m.acceleration << m.dynamic_time << m.energy.external
+            << m.energy.plastic << m.energy.damage << m.energy.confinement;
   }
   return bytes.str();
 }
@@ -1069,15 +1191,16 @@ void GradientDamageSolver::restore_committed_state(const std::string& archive_by
   Impl::EnergySums energy;
   archive >> solution >> full_residual >> top_displacement >> history >> velocity >> acceleration >> dynamic_time >>
       energy.external >> energy.plastic >> energy.damage >> energy.confinement;
+  const std::size_t points = m.triangulation.n_active_cells() * m.quadrature.size();
   if (solution.size() != m.dof_handler.n_dofs() || full_residual.size() != m.dof_handler.n_dofs() ||
-      history.size() != m.history.size())
+      history.size() != points)
     throw std::invalid_argument("a state of " + std::to_string(solution.size()) + " dofs and " +
                                 std::to_string(history.size()) + " quadrature points for a mesh of " +
-                                std::to_string(m.dof_handler.n_dofs()) + " and " + std::to_string(m.history.size()));
+                                std::to_string(m.dof_handler.n_dofs()) + " and " + std::to_string(points));
   m.committed_solution = m.solution = solution;
   m.committed_full_residual = full_residual;
   m.committed_top_displacement = m.top_displacement = top_displacement;
-  m.history = m.iterate = history;
+  m.restore_states(history);
   m.velocity = velocity, m.acceleration = acceleration;
   m.dynamic_time = dynamic_time;
   m.energy = energy;
@@ -1103,12 +1226,13 @@ Measures GradientDamageSolver::measures() const {
   double q_sum = 0.0, volume = 0.0, excess_yy = 0.0;
   for (const auto& cell : m.dof_handler.active_cell_iterators()) {
     values.reinit(cell);
-    const std::size_t first = cell->active_cell_index() * m.quadrature.size();
+    const std::vector<std::shared_ptr<PointHistory>>& points = m.cell_history[cell->active_cell_index()];
     for (unsigned q = 0; q < m.quadrature.size(); ++q) {
-      q_sum += material::von_mises(m.history[first + q].stress) * values.JxW(q);
-      excess_yy += (m.history[first + q].stress(1, 1) - sigma_c) * values.JxW(q);
+      const material::State& s = points[q]->committed;
+      q_sum += material::von_mises(s.stress) * values.JxW(q);
+      excess_yy += (s.stress(1, 1) - sigma_c) * values.JxW(q);
       volume += values.JxW(q);
-      out.max_damage = std::max(out.max_damage, m.history[first + q].damage);
+      out.max_damage = std::max(out.max_damage, s.damage);
     }
     for (unsigned f = 0; f < cell->n_faces(); ++f)
       if (cell->face(f)->at_boundary() && cell->face(f)->boundary_id() == top) {
@@ -1122,9 +1246,10 @@ Measures GradientDamageSolver::measures() const {
   out.volume_force = excess_yy / H + sigma_c * W;
   if (m.dynamic) out.kinetic_energy = 0.5 * m.mass_matrix.matrix_norm_square(m.velocity);
   out.external_work = m.energy.external;
-  for (std::size_t p = 0; p < m.history.size(); ++p)
-    out.elastic_energy += m.point_weight[p] * material::stored_energy(m.parameters_at(p), m.options.degradation,
-                                                                      m.history[p], sigma_c);
+  m.for_each_point([&](const PointHistory& point) {
+    out.elastic_energy +=
+        point.weight * material::stored_energy(m.parameters_at(point), m.options.degradation, point.committed, sigma_c);
+  });
   out.plastic_dissipation = m.energy.plastic;
   out.damage_dissipation = m.energy.damage;
   out.confinement_plastic_work = m.energy.confinement;
