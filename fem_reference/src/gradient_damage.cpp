@@ -175,7 +175,7 @@ struct GradientDamageSolver::Impl {
     }
   };
 
-  Impl(const scene::Scene& s, Customisation c);
+  Impl(const scene::Scene& s, Customisation c);  // reads the scene, then makes the mesh and the system
 
   // Setup (step-44's make_grid, system_setup, setup_qph)
   void make_mesh();                    // the block minus the notches, refined at the neck; boundary ids
@@ -194,7 +194,8 @@ struct GradientDamageSolver::Impl {
   // Material at a quadrature point
   material::Parameters parameters_at(const PointHistory& point) const;  // the parameters, E scaled
   double relaxed(double nonlocal, double kappa_n, double& slope) const;  // κ's input, viscous regularisation
-  PointResult evaluate_point(const PointHistory& point, const Tensor2& strain, double nonlocal_field) const;
+  PointResult evaluate_point(const PointHistory& point, const Tensor2& strain,
+                             double nonlocal_field) const;  // the update at (ε, ε̄), its derivatives
   PointTerms point_terms(const PointHistory& point, const ScratchData& s, unsigned q) const;  // for R and K
 
   // Assembly (step-44's assemble_system, assemble_system_one_cell, copy_local_to_global_K)
@@ -237,7 +238,9 @@ struct GradientDamageSolver::Impl {
   output_fields();  // the projected fields' names and values
   double cell_average(const typename Triangulation<2>::active_cell_iterator& cell,
                       const std::function<double(const material::State&)>& f) const;  // over its points
-  typename Triangulation<2>::active_cell_iterator cell_around(double x, double y) const;
+  typename Triangulation<2>::active_cell_iterator cell_around(double x, double y) const;  // holding (x, y)
+
+  // The data, grouped by what they serve.
 
   // CPU and wall time by phase, from the solver's construction on (docs/outputs.md); the material
   // update runs inside the assembly threads, so it is summed there instead (material_seconds).
@@ -514,7 +517,8 @@ void GradientDamageSolver::Impl::setup_dof_maps() {
 // active-cell order and q order within a cell (keep it: heterogeneous scenes depend on it).
 void GradientDamageSolver::Impl::setup_quadrature_history() {
   quadrature_history.initialize(triangulation.begin_active(), triangulation.end(), quadrature.size());
-  const std::vector<double> pc0 = scene::preconsolidation_field(scene, triangulation.n_active_cells() * quadrature.size());
+  const std::vector<double> pc0 =
+      scene::preconsolidation_field(scene, triangulation.n_active_cells() * quadrature.size());
   cell_history.assign(triangulation.n_active_cells(), {});
   FEValues<2> values(fe, quadrature, update_quadrature_points | update_JxW_values);
   std::size_t drawn = 0;
@@ -751,7 +755,8 @@ void GradientDamageSolver::Impl::shape_functions_at(ScratchData& s, unsigned q) 
 // The rows of u: −R_u = −∫ [sym∇v : stress + v·inertia], the reactions' +R_u at t_n+1, and
 //  K_uu = ∂R_u/∂u = ∫ (1 − α_f) sym∇φ_i : C_t : sym∇φ_j + ρ(1 − α_m)/(β Δt²) φ_i·φ_j,
 //  K_uē = ∂R_u/∂ε̄ = ∫ (1 − α_f) sym∇φ_i : ∂σ/∂ε̄ w_j.
-void GradientDamageSolver::Impl::add_displacement_rows(const PointTerms& t, const ScratchData& s, double JxW, PerTaskData& c) const {
+void GradientDamageSolver::Impl::add_displacement_rows(const PointTerms& t, const ScratchData& s, double JxW,
+                                                       PerTaskData& c) const {
   for (const unsigned i : u_shapes) {
     c.rhs(i) -= (s.B[i].dot(t.stress) + s.N[i] * t.inertia) * JxW;
     c.reaction(i) += (s.B[i].dot(t.reaction_stress) + s.N[i] * t.reaction_inertia) * JxW;
@@ -767,7 +772,8 @@ void GradientDamageSolver::Impl::add_displacement_rows(const PointTerms& t, cons
 // The rows of ε̄: −R_ε̄ = −∫ [w(ε̄ − ε_eq) + l² ∇w·∇ε̄], and
 //  K_ēu = ∂R_ε̄/∂u = −∫ w_i ∂ε_eq/∂ε : sym∇φ_j,
 //  K_ēē = ∂R_ε̄/∂ε̄ = ∫ w_i w_j (1 − ∂ε_eq/∂ε̄) + l² ∇w_i·∇w_j.
-void GradientDamageSolver::Impl::add_nonlocal_rows(const PointTerms& t, const ScratchData& s, unsigned q, double JxW, PerTaskData& c) const {
+void GradientDamageSolver::Impl::add_nonlocal_rows(const PointTerms& t, const ScratchData& s, unsigned q, double JxW,
+                                                   PerTaskData& c) const {
   for (const unsigned i : nonlocal_shapes) {
     const double w_i = s.w[i];
     // −∂Ψ/∂ε̄ = −½ εᵉ:∂σ/∂ε̄ (secant damage): the energy damage growth releases.
@@ -966,7 +972,8 @@ NewtonReport GradientDamageSolver::Impl::newton_constrained(bool dissipation, do
 
 // One bordered Newton correction of (a, λ) for the constraint value g, with the factorised
 // tangent; false when the constraint has no derivative.
-bool GradientDamageSolver::Impl::bordered_step(bool dissipation, double g, double F0, double F, double& lambda, NewtonReport& report) {
+bool GradientDamageSolver::Impl::bordered_step(bool dissipation, double g, double F0, double F, double& lambda,
+                                               NewtonReport& report) {
   const double lambda0 = committed_top_displacement;
   Vector<double>& k = bordered[0];
   Vector<double>& h = bordered[1];
