@@ -310,7 +310,8 @@ struct GradientDamageSolver::Impl {
 
   // Quadrature-point history (step-44): a PointHistory at every point of every active cell, and
   // each cell's points taken from the storage once, by active_cell_index: get_data() allocates a
-  // vector and looks the cell up by id, and the assembly asks on every cell of every iteration.
+  // vector and looks the cell up by id, and asked on every cell of every iteration it made the
+  // assembly ~3 % slower (bentheim_notched at 1 mm).
   CellDataStorage<typename Triangulation<2>::cell_iterator, PointHistory> quadrature_history;
   std::vector<std::vector<std::shared_ptr<PointHistory>>> cell_history;
   double top_displacement = 0.0, committed_top_displacement = 0.0, dt = 0.0;
