@@ -236,6 +236,7 @@ struct GradientDamageSolver::Impl {
   Vector<double> project(const std::function<double(const material::State&)>& f) const;  // L2 to Q1
   static const std::vector<std::pair<std::string, std::function<double(const material::State&)>>>&
   output_fields();  // the projected fields' names and values
+  double kinetic_energy() const;  // ½ vᵀMv, in a fixed order
   double cell_average(const typename Triangulation<2>::active_cell_iterator& cell,
                       const std::function<double(const material::State&)>& f) const;  // over its points
   typename Triangulation<2>::active_cell_iterator cell_around(double x, double y) const;  // holding (x, y)
@@ -1129,6 +1130,19 @@ GradientDamageSolver::Impl::output_fields() {
   return fields;
 }
 
+// ½ vᵀMv summed row by row in one thread (deal.II's matrix_norm_square sums in threads, whose
+// order, and so the last bits, changes from run to run).
+double GradientDamageSolver::Impl::kinetic_energy() const {
+  double sum = 0.0;
+  for (types::global_dof_index i = 0; i < velocity.size(); ++i) {
+    double row = 0.0;
+    for (auto entry = mass_matrix.begin(i); entry != mass_matrix.end(i); ++entry)
+      row += entry->value() * velocity(entry->column());
+    sum += velocity(i) * row;
+  }
+  return 0.5 * sum;
+}
+
 // Cell values of the state (averages over the cell's points) for output and sampling.
 double GradientDamageSolver::Impl::cell_average(const typename Triangulation<2>::active_cell_iterator& cell,
                                                 const std::function<double(const material::State&)>& f) const {
@@ -1252,7 +1266,7 @@ Measures GradientDamageSolver::measures() const {
   }
   out.von_mises = q_sum / volume;
   out.volume_force = excess_yy / H + sigma_c * W;
-  if (m.dynamic) out.kinetic_energy = 0.5 * m.mass_matrix.matrix_norm_square(m.velocity);
+  if (m.dynamic) out.kinetic_energy = m.kinetic_energy();
   out.external_work = m.energy.external;
   m.for_each_point([&](const PointHistory& point) {
     out.elastic_energy +=
