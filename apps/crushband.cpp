@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <unistd.h>
 #include <filesystem>
 #include <iostream>
 
@@ -20,6 +21,8 @@
 #include "crushband/verification/band_width.hpp"
 #include "crushband/verification/compare.hpp"
 #include "crushband/verification/material_point_driver.hpp"
+#include "crushband/verification/studies.hpp"
+#include "crushband/verification/study_jobs.hpp"
 #include "crushband/verification/suites.hpp"
 #include "crushband/version.hpp"
 
@@ -303,7 +306,21 @@ struct VerifyCommand {
   verification::SuiteOptions options;
   double final_strain = 0.0, speed_scale = 0.0;
   bool no_figures = false;
+  fs::path plan;
 };
+
+// --plan: a file that can be written (not a folder, in a folder that exists and is writable).
+const CLI::Validator a_writable_file(
+    [](std::string& text) -> std::string {
+      if (text.empty()) return "an empty path names no file";
+      if (fs::is_directory(text)) return text + " is a folder; name a file";
+      const fs::path folder = fs::path(text).parent_path().empty() ? fs::path(".") : fs::path(text).parent_path();
+      if (!fs::is_directory(folder)) return "no folder " + folder.string() + " to write " + text + " into";
+      if (::access(folder.c_str(), W_OK) != 0 || (fs::exists(text) && ::access(text.c_str(), W_OK) != 0))
+        return "cannot write " + text;
+      return "";
+    },
+    "FILE", "");
 
 void add_verify(CLI::App& app, VerifyCommand& c, CLI::App*& sub) {
   sub = app.add_subcommand("verify", "Run a verification suite: CSV tables, PNG figures and a summary");
@@ -317,13 +334,27 @@ void add_verify(CLI::App& app, VerifyCommand& c, CLI::App*& sub) {
   sub->add_option("--speed-scale", c.speed_scale, "coarser SPH time scaling for the studies' runs")->check(in(at_least_one));
   sub->add_option("--set", c.options.overrides, set_help + ", for every scene of the study");
   sub->add_flag("--no-figures", c.no_figures, "skip the figures of the solver runs");
+  sub->add_option("--jobs", c.options.jobs, "solver runs at once, each a child process with cores/N threads (default 1: "
+                                            "one after the other in this process)")
+      ->check(in(at_least_one));
+  sub->add_option("--plan", c.plan, "write the study's unfinished runs to FILE, one `crushband run|fem` shell line "
+                                    "each, and run nothing; the suite then collects them from --runs")
+      ->check(a_writable_file);
 }
 
-int run_verify(VerifyCommand c, const Build& build) {
+// `program`: how the user called crushband, which the plan's lines call.
+int run_verify(VerifyCommand c, const Build& build, const std::string& program) {
   if (c.final_strain > 0.0) c.options.final_strain = c.final_strain;
   if (c.speed_scale > 0.0) c.options.speed_scale = c.speed_scale;
   c.options.figures = !c.no_figures;
   c.options.version = build.version;
+  if (!c.plan.empty()) {
+    const std::size_t lines = verification::write_plan(c.plan, verification::study_runs(c.suite, c.options), program);
+    std::cout << "wrote " << c.plan.string() << ": " << lines << " runs of " << c.suite
+              << " to make (nothing run); run its lines from this folder, then this command without --plan collects them\n";
+    return 0;
+  }
+  c.options.program = fs::read_symlink("/proc/self/exe");  // the children run this very binary
   const auto report = verification::run_suite(c.suite, c.options);
   std::cout << "verify " << c.suite << ":\n";
   for (const auto& line : report.lines) std::cout << "  " << line << "\n";
@@ -398,7 +429,7 @@ int main(int argc, char** argv) {
   try {
     if (*sph_app) return run_sph_run(sph_run, build);
     if (*fem_app) return run_fem_run(fem_run, build);
-    if (*verify_app) return run_verify(verify, build);
+    if (*verify_app) return run_verify(verify, build, argv[0]);
     if (*compare_app) return run_compare(compare);
     if (*bandwidth_app) return run_bandwidth(bandwidth);
     if (*bench_app) return run_bench(bench);

@@ -74,6 +74,8 @@ crushband_scene_script(e2e.fem_run fem_run.sh e2e 300)
 crushband_scene_script(e2e.run_integrity run_integrity.sh e2e 300)
 
 crushband_scene_script(e2e.fem_resume fem_resume.sh e2e 300)
+
+crushband_scene_script(e2e.study_jobs study_jobs.sh e2e 120)
 # The outputs in other clients: meshio reads the SPH and FEM series; ParaView (not in CI) draws
 # the damage map with its default reader, and the test skips where ParaView is missing.
 crushband_scene_script(e2e.client_outputs client_outputs.sh e2e 300)

@@ -10,6 +10,7 @@ add_library(verification
   src/studies.cpp
   src/suites.cpp
   src/study_suites.cpp
+  src/study_jobs.cpp
   src/paper.cpp)
 add_library(crushband::verification ALIAS verification)
 crushband_package_library(verification)

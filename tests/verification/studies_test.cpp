@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "crushband/io/csv.hpp"
+#include "crushband/io/run_summary.hpp"
 #include "crushband/scene/input.hpp"
 #include "crushband/verification/laplacian.hpp"
 #include "crushband/verification/studies.hpp"
@@ -98,9 +99,9 @@ TEST(Studies, RunsAreReusedWhileTheirSceneIsUnchanged) {
   EXPECT_NEAR(shorter.final_strain, 2.5e-4, 1e-6);
 }
 
-// An FEM run folder without its summary (as an interrupted run leaves it: curve, checkpoint) is
-// not taken as finished: the study resumes it from the checkpoint (the folder is kept, a file in
-// it survives), and it ends as the uninterrupted run did.
+// An FEM run folder whose summary.json says "interrupted" (as a stopped run leaves it, with its
+// curve and checkpoint) is not taken as finished: the study resumes it from the checkpoint (the
+// folder is kept, a file in it survives), and it ends as the uninterrupted run did.
 TEST(Studies, AnUnfinishedFemRunIsResumedNotReused) {
   SuiteOptions o;
   o.cases = fs::path(CRUSHBAND_SOURCE_DIR) / "cases";
@@ -112,7 +113,9 @@ TEST(Studies, AnUnfinishedFemRunIsResumedNotReused) {
   const CaseResult first = run_case(c, o);
   ASSERT_FALSE(first.reused);
   ASSERT_TRUE(fs::exists(first.dir / "checkpoint"));
-  fs::remove(first.dir / "summary.csv");
+  io::RunRecord record = io::read_run_record(first.dir / "summary.json");
+  record.status = "interrupted";
+  io::write_run_record(first.dir / "summary.json", record);
   std::ofstream(first.dir / "kept") << "a resumed run keeps its folder\n";
   const CaseResult resumed = run_case(c, o);
   EXPECT_FALSE(resumed.reused);

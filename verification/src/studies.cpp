@@ -8,6 +8,9 @@
 
 #include "crushband/fem/gradient_damage.hpp"
 #include "crushband/io/csv.hpp"
+#include "crushband/io/errors.hpp"
+#include "crushband/io/run_folder.hpp"
+#include "crushband/io/run_summary.hpp"
 #include "crushband/scene/scene.hpp"
 #include "crushband/sph/run.hpp"
 #include "crushband/verification/band_angles.hpp"
@@ -24,27 +27,53 @@ std::string text_of(const fs::path& file) {
   return s.str();
 }
 
-const std::vector<std::string> summary_columns = {"wall_seconds", "peak", "strain_at_peak", "final_strain", "steps",
-                                                  "size", "max_quasi_static", "stopped"};
+// Where a run stands in its cache folder: finished (reused), interrupted with a checkpoint
+// (resumed), or absent, of another scene, or stopped without a checkpoint (made afresh).
+enum class RunState { finished, resumable, fresh };
 
-void write_summary(const CaseResult& r) {
-  io::CsvWriter w(r.dir / "summary.csv", summary_columns);
-  w.row({r.wall_seconds, r.peak, r.strain_at_peak, r.final_strain, double(r.steps), double(r.size),
-         r.max_quasi_static, r.stopped ? 1.0 : 0.0});
+// Finished or, for the FEM, stopped at the minimum load step: summary.json says so once the run
+// has returned, never for an interrupted or killed one. A record this version cannot read is
+// not trusted. The one place that decides it.
+bool run_finished(const fs::path& dir) {
+  try {
+    const std::string status = io::read_run_record(dir / "summary.json").status;
+    return status == "finished" || status == "stopped";
+  } catch (const io::FormatError&) {
+    return false;
+  }
 }
 
-void read_summary(CaseResult& r) {
-  const auto t = io::read_csv(r.dir / "summary.csv");
-  auto v = [&](const std::string& c) { return t.at(c).at(0); };
-  r.wall_seconds = v("wall_seconds"), r.peak = v("peak"), r.strain_at_peak = v("strain_at_peak");
-  r.final_strain = v("final_strain"), r.steps = long(v("steps")), r.size = long(v("size"));
-  r.max_quasi_static = v("max_quasi_static"), r.stopped = v("stopped") != 0.0;
+RunState run_state(const fs::path& dir, const scene::Scene& s, bool fem) {
+  if (!fs::exists(dir / "scene.toml") || text_of(dir / "scene.toml") != s.text) return RunState::fresh;
+  if (run_finished(dir)) return RunState::finished;
+  return fs::exists(dir / (fem ? "checkpoint" : "checkpoint.h5")) ? RunState::resumable : RunState::fresh;
 }
 
-// A run folder is reused only when its run finished: summary.csv is written after the run
-// returns, never for an interrupted one (which leaves curve.csv and, for the FEM, a checkpoint).
-// The one place that decides it.
-bool run_finished(const fs::path& dir) { return fs::exists(dir / "summary.csv"); }
+scene::Scene case_scene(const StudyCase& c, const SuiteOptions& o) {
+  return scene::load_scene(o.cases / c.scene, case_overrides(c, o));
+}
+
+// The run made in this process; a fresh one replaces the folder's, under the folder's lock:
+// never one that another study is writing.
+void make_run(const StudyCase& c, const SuiteOptions& o, const scene::Scene& s, const fs::path& dir, bool resume) {
+  if (c.fem) {
+    const fem::RunSummary f = fem::run(s, {dir, o.figures, o.version, 0, false, resume, !resume});
+    if (f.interrupted) throw StudyInterrupted("interrupted in " + dir.string(), f.signal_number);
+  } else {
+    const sph::RunSummary p = sph::run(s, {dir, resume, -1, o.figures, o.version, !resume});
+    if (p.interrupted) throw StudyInterrupted("interrupted in " + dir.string(), p.stop_signal);
+  }
+}
+
+// The measures of the finished run in r.dir; the SPH's size is its specimen particles (the rows
+// of final_particles.csv), the FEM's its dofs.
+void read_result(CaseResult& r) {
+  const io::RunRecord f = io::read_run_record(r.dir / "summary.json");
+  r.wall_seconds = f.wall_seconds, r.peak = f.peak_differential_stress, r.strain_at_peak = f.strain_at_peak;
+  r.final_strain = f.final_strain, r.steps = f.steps, r.max_quasi_static = f.max_ekin_over_wext;
+  r.stopped = f.status == "stopped";
+  r.size = r.study.fem ? f.size : long(io::read_csv(r.dir / "final_particles.csv").at("x").size());
+}
 
 // Runs of one case under different study settings live side by side.
 std::string settings_suffix(const StudyCase& c, const SuiteOptions& o) {
@@ -79,34 +108,19 @@ std::vector<std::string> case_overrides(const StudyCase& c, const SuiteOptions& 
   return all;
 }
 
+fs::path run_dir(const StudyCase& c, const SuiteOptions& o) {
+  return (o.runs.empty() ? fs::path("out/runs") : o.runs) / (c.tag + settings_suffix(c, o));
+}
+
 CaseResult run_case(const StudyCase& c, const SuiteOptions& o) {
-  const scene::Scene s = scene::load_scene(o.cases / c.scene, case_overrides(c, o));
+  const scene::Scene s = case_scene(c, o);
   CaseResult r;
   r.study = c;
-  r.dir = (o.runs.empty() ? fs::path("out/runs") : o.runs) / (c.tag + settings_suffix(c, o));
-  const bool same_scene = fs::exists(r.dir / "scene.toml") && text_of(r.dir / "scene.toml") == s.text;
-  r.reused = same_scene && run_finished(r.dir);
-  if (r.reused) read_summary(r);
-  else {
-    // A run stopped short of its summary (Ctrl-C, SIGTERM, a crash) continues from its checkpoint.
-    const bool resume = same_scene && fs::exists(r.dir / (c.fem ? "checkpoint" : "checkpoint.h5"));
-    // Otherwise the run replaces the folder's, under the folder's lock: never one that another
-    // study is writing.
-    const bool overwrite = !resume;
-    if (c.fem) {
-      const fem::RunSummary f = fem::run(s, {r.dir, o.figures, o.version, 0, false, resume, overwrite});
-      if (f.interrupted) throw StudyInterrupted("interrupted in " + r.dir.string(), f.signal_number);
-      r.wall_seconds = f.wall_seconds, r.peak = f.peak_differential_stress, r.strain_at_peak = f.strain_at_peak;
-      r.final_strain = f.final_strain, r.steps = f.steps, r.size = long(f.dofs), r.stopped = f.stopped;
-    } else {
-      const sph::RunSummary p = sph::run(s, {r.dir, resume, -1, o.figures, o.version, overwrite});
-      if (p.interrupted) throw StudyInterrupted("interrupted in " + r.dir.string(), p.stop_signal);
-      r.wall_seconds = p.wall_seconds, r.peak = p.peak_differential_stress, r.strain_at_peak = p.strain_at_peak;
-      r.final_strain = p.final_strain, r.steps = p.steps, r.size = p.domain_particles;
-      r.max_quasi_static = p.max_quasi_static;
-    }
-    write_summary(r);
-  }
+  r.dir = run_dir(c, o);
+  const RunState state = run_state(r.dir, s, c.fem);
+  r.reused = state == RunState::finished;
+  if (!r.reused) make_run(c, o, s, r.dir, state == RunState::resumable);
+  read_result(r);
   const double xs[] = {-6e-3, 0.0, 6e-3};
   r.bands = band_widths_of_run(r.dir, xs);
   int found = 0;
@@ -114,6 +128,23 @@ CaseResult run_case(const StudyCase& c, const SuiteOptions& o) {
     if (b.fit.found) r.mean_width += b.fit.fwhm, ++found;
   if (found) r.mean_width /= found;
   return r;
+}
+
+std::vector<std::string> run_command(const StudyRun& run) {
+  const StudyCase& c = run.study;
+  const SuiteOptions& o = run.options;
+  const fs::path dir = run_dir(c, o);
+  const RunState state = run_state(dir, case_scene(c, o), c.fem);
+  if (state == RunState::finished) return {};
+  std::vector<std::string> args = {c.fem ? "fem" : "run"};
+  if (state == RunState::resumable) args.insert(args.end(), {"--resume", dir.string()});
+  else {
+    args.insert(args.end(), {(o.cases / c.scene).string(), "--out", dir.string()});
+    for (const std::string& v : case_overrides(c, o)) args.insert(args.end(), {"--set", v});
+    if (io::holds_run(dir)) args.push_back("--overwrite");
+  }
+  if (!o.figures) args.push_back("--no-figures");
+  return args;
 }
 
 double first_band_strain(const fs::path& curve_csv, double fraction) {

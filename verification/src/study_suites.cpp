@@ -137,7 +137,9 @@ SuiteReport bentheim_study(const SuiteOptions& o, const std::string& name, const
 
 }  // namespace
 
-SuiteReport resolution_suite(const SuiteOptions& o) {
+namespace {
+
+std::vector<StudyRow> resolution_rows(const SuiteOptions& o) {
   const auto paper = load_paper(paper_figures_file(o.cases)).bentheim_resolution;  // h = 0.75 mm fixed, integral damage
   std::vector<StudyRow> rows;
   for (std::size_t k = 0; k < paper.delta_mm.size(); ++k) {
@@ -147,10 +149,10 @@ SuiteReport resolution_suite(const SuiteOptions& o) {
                                            {"sph.delta=" + number(delta * 1e-3, 6), "sph.kh=" + number(kh, 6)}};
     rows.push_back({delta, c, paper.band_width_mm[k], long(paper.particles[k])});
   }
-  return bentheim_study(o, "resolution", "delta [mm]", "delta_mm", rows);
+  return rows;
 }
 
-SuiteReport length_scale_suite(const SuiteOptions& o) {
+std::vector<StudyRow> length_scale_rows(const SuiteOptions& o) {
   const auto paper = load_paper(paper_figures_file(o.cases)).bentheim_length_scale;  // gradient damage, h = 0.75 mm, Δ = 0.5 mm
   std::vector<StudyRow> rows;
   for (std::size_t k = 0; k < paper.l_over_delta.size(); ++k) {
@@ -160,30 +162,59 @@ SuiteReport length_scale_suite(const SuiteOptions& o) {
                      {"damage.model=\"gradient\"", "damage.l_over_delta=" + number(ratio, 4)}},
                     paper.band_width_mm[k]});
   }
-  return bentheim_study(o, "length_scale", "l/delta", "l_over_delta", rows);
+  return rows;
 }
 
-SuiteReport readings_suite(const SuiteOptions& o) {
-  const fs::path dir = o.out / "readings";
-  SuiteReport r;
-  struct Reading {
-    std::string name;
-    std::vector<std::string> set;
-  };
+}  // namespace
+
+SuiteReport resolution_suite(const SuiteOptions& o) {
+  return bentheim_study(o, "resolution", "delta [mm]", "delta_mm", resolution_rows(o));
+}
+
+SuiteReport length_scale_suite(const SuiteOptions& o) {
+  return bentheim_study(o, "length_scale", "l/delta", "l_over_delta", length_scale_rows(o));
+}
+
+namespace {
+
+struct Reading {
+  std::string name;
+  std::vector<std::string> set;
+};
+
+const std::vector<Reading>& readings() {
   // Every reading names all three keys, so the suite measures the same runs whatever the shipped scenes say.
   const auto keys = [](const char* driver, const char* reference, const char* form) {
     return std::vector<std::string>{std::string("damage.driver=\"") + driver + "\"",
                                     std::string("damage.strain_reference=\"") + reference + "\"",
                                     std::string("damage.stress_form=\"") + form + "\""};
   };
-  const std::vector<Reading> readings = {{"plastic", keys("plastic", "stress_free", "secant")},
-                                         {"total_stress_free", keys("total", "stress_free", "secant")},
-                                         {"total_initial", keys("total", "initial", "secant")},
-                                         {"gated_stress_free", keys("gated", "stress_free", "secant")},
-                                         {"plastic_incremental", keys("plastic", "stress_free", "incremental")}};
+  static const std::vector<Reading> all = {{"plastic", keys("plastic", "stress_free", "secant")},
+                                           {"total_stress_free", keys("total", "stress_free", "secant")},
+                                           {"total_initial", keys("total", "initial", "secant")},
+                                           {"gated_stress_free", keys("gated", "stress_free", "secant")},
+                                           {"plastic_incremental", keys("plastic", "stress_free", "incremental")}};
+  return all;
+}
+
+const std::vector<std::string> tuffeau_scenes = {"1p0", "1p5", "2p5", "3p25", "4p0", "5p0", "6p0"};  // as confining
+
+StudyCase tuffeau_case(const std::string& scene, const Reading& reading) {
+  return {"tuffeau_" + scene + "_" + reading.name, "tuffeau_" + scene + ".toml", reading.set};
+}
+
+StudyCase bentheim_case(const Reading& reading) {
+  return {"bentheim_notched_" + reading.name, "bentheim_notched.toml", reading.set};
+}
+
+}  // namespace
+
+SuiteReport readings_suite(const SuiteOptions& o) {
+  const fs::path dir = o.out / "readings";
+  SuiteReport r;
   const material::ModelOptions shipped = scene::load_scene(o.cases / "bentheim_notched.toml").model.options;
   std::string shipped_reading = "none of these";
-  for (const Reading& candidate : readings) {
+  for (const Reading& candidate : readings()) {
     const material::ModelOptions m = scene::load_scene(o.cases / "bentheim_notched.toml", candidate.set).model.options;
     if (m.driver == shipped.driver && m.strain_reference == shipped.strain_reference && m.stress_form == shipped.stress_form)
       shipped_reading = candidate.name;
@@ -191,7 +222,7 @@ SuiteReport readings_suite(const SuiteOptions& o) {
   const PaperFigures figures = load_paper(paper_figures_file(o.cases));
   const auto& paper_mode = figures.tuffeau_modes.mode;
   const auto& confining = figures.tuffeau_modes.confining_MPa;
-  const std::vector<std::string> scenes = {"1p0", "1p5", "2p5", "3p25", "4p0", "5p0", "6p0"};  // as confining
+  const std::vector<std::string>& scenes = tuffeau_scenes;
   if (confining.size() != scenes.size())
     throw scene::InputError(paper_figures_file(o.cases).string() + ": [tuffeau.modes] must list the " +
                             std::to_string(scenes.size()) + " shipped Tuffeau confinements");
@@ -209,13 +240,12 @@ SuiteReport readings_suite(const SuiteOptions& o) {
                           "bentheim_fwhm_over_paper", "bentheim_peak_MPa", "score"});
   std::string winner;
   double best = -1.0, best_onset = INFINITY;
-  for (const Reading& reading : readings) {
+  for (const Reading& reading : readings()) {
     int matched = 0;
     double onset_error = 0.0, angle_2p5 = NAN;
     std::map<std::string, double> onset;
     for (std::size_t k = 0; k < scenes.size(); ++k) {
-      const CaseResult c =
-          run_case({"tuffeau_" + scenes[k] + "_" + reading.name, "tuffeau_" + scenes[k] + ".toml", reading.set}, o);
+      const CaseResult c = run_case(tuffeau_case(scenes[k], reading), o);
       const auto particles = io::read_csv(c.dir / "final_particles.csv");
       const double spacing = scene::load_scene(c.dir / "scene.toml").sph->spacing;
       const BandPattern b = band_pattern(particles.at("x"), particles.at("y"), particles.at("damage"), spacing);
@@ -233,7 +263,7 @@ SuiteReport readings_suite(const SuiteOptions& o) {
                 match ? "yes" : "no", number(b.angle_deg, 3), number(b.concentration, 3), number(b.crushed_fraction, 3),
                 number(c.peak * 1e-6, 4), mean_width_cell(c), (c.dir / "final_state.png").string()});
     }
-    const CaseResult c = run_case({"bentheim_notched_" + reading.name, "bentheim_notched.toml", reading.set}, o);
+    const CaseResult c = run_case(bentheim_case(reading), o);
     const auto particles = io::read_csv(c.dir / "final_particles.csv");
     const scene::Scene s = scene::load_scene(c.dir / "scene.toml");
     const BandPattern b = band_pattern(particles.at("x"), particles.at("y"), particles.at("damage"), s.sph->spacing);
@@ -263,35 +293,49 @@ SuiteReport readings_suite(const SuiteOptions& o) {
   return r;
 }
 
-SuiteReport tradeoff_suite(const SuiteOptions& options) {
+namespace {
+
+struct Setting {
+  int family;  // 0: SPH time scaling, 1: SPH resolution, 2: FEM element size
+  std::string label;
+  StudyCase study;
+};
+
+// The SPH and the FEM settings, each list ending with its reference (the finest run).
+const std::vector<std::vector<Setting>>& tradeoff_settings() {
+  static const std::vector<std::vector<Setting>> all = {
+      {{0, "speed x4000", {"tradeoff_speed4000", "bentheim_notched.toml", {"sph.speed_scale=4000.0"}}},
+       {0, "speed x2000", {"tradeoff_speed2000", "bentheim_notched.toml", {"sph.speed_scale=2000.0"}}},
+       {1, "delta 1.0 mm", {"tradeoff_delta1.0", "bentheim_notched.toml", {"sph.delta=1.0e-3"}}},
+       {1, "delta 0.75 mm", {"tradeoff_delta0.75", "bentheim_notched.toml", {"sph.delta=0.75e-3"}}},
+       {0, "delta 0.5 mm, speed x1000 (reference)", bentheim_sph}},
+      {{2, "h_e 2 mm", {"tradeoff_fem2.0", "bentheim_notched.toml", {"fem.element_size=2.0e-3"}, true}},
+       {2, "h_e 1 mm", {"tradeoff_fem1.0", "bentheim_notched.toml", {"fem.element_size=1.0e-3"}, true}},
+       {2, "h_e 0.5 mm (reference)", bentheim_fem}}};
+  return all;
+}
+
+SuiteOptions tradeoff_options(const SuiteOptions& options) {
   SuiteOptions o = options;
   o.speed_scale.reset();  // the speed scale is what this study varies
+  return o;
+}
+
+}  // namespace
+
+SuiteReport tradeoff_suite(const SuiteOptions& options) {
+  const SuiteOptions o = tradeoff_options(options);
   const fs::path dir = o.out / "tradeoff";
   SuiteReport r;
-  struct Setting {
-    int family;  // 0: SPH time scaling, 1: SPH resolution, 2: FEM element size
-    std::string label;
-    StudyCase study;
-  };
-  const std::vector<Setting> sph_settings = {
-      {0, "speed x4000", {"tradeoff_speed4000", "bentheim_notched.toml", {"sph.speed_scale=4000.0"}}},
-      {0, "speed x2000", {"tradeoff_speed2000", "bentheim_notched.toml", {"sph.speed_scale=2000.0"}}},
-      {1, "delta 1.0 mm", {"tradeoff_delta1.0", "bentheim_notched.toml", {"sph.delta=1.0e-3"}}},
-      {1, "delta 0.75 mm", {"tradeoff_delta0.75", "bentheim_notched.toml", {"sph.delta=0.75e-3"}}},
-      {0, "delta 0.5 mm, speed x1000 (reference)", bentheim_sph}};
-  const std::vector<Setting> fem_settings = {
-      {2, "h_e 2 mm", {"tradeoff_fem2.0", "bentheim_notched.toml", {"fem.element_size=2.0e-3"}, true}},
-      {2, "h_e 1 mm", {"tradeoff_fem1.0", "bentheim_notched.toml", {"fem.element_size=1.0e-3"}, true}},
-      {2, "h_e 0.5 mm (reference)", bentheim_fem}};
   io::CsvWriter t(dir / "tradeoff.csv", {"family", "solver", "setting", "wall_s", "size", "steps", "peak_MPa",
                                             "strain_at_peak_pct", "peak_error", "curve_rms_MPa", "curve_rms_over_peak",
                                             "final_strain_pct", "run"});
-  for (const auto* settings : {&sph_settings, &fem_settings}) {
-    const bool fem = settings == &fem_settings;
-    const CaseResult reference = run_case(settings->back().study, o);
+  for (const std::vector<Setting>& settings : tradeoff_settings()) {
+    const bool fem = settings.back().study.fem;
+    const CaseResult reference = run_case(settings.back().study, o);
     const Curve ref_curve = read_curve(reference.dir / "curve.csv");
-    for (const Setting& s : *settings) {
-      const CaseResult c = &s == &settings->back() ? reference : run_case(s.study, o);
+    for (const Setting& s : settings) {
+      const CaseResult c = &s == &settings.back() ? reference : run_case(s.study, o);
       const CurveComparison d = compare_curves(read_curve(c.dir / "curve.csv"), ref_curve);
       t.row({std::to_string(s.family), fem ? "FEM" : "SPH", s.label, number(c.wall_seconds, 4), std::to_string(c.size),
              std::to_string(c.steps), number(c.peak * 1e-6, 5), number(100.0 * c.strain_at_peak, 4),
@@ -325,6 +369,28 @@ SuiteReport tradeoff_suite(const SuiteOptions& options) {
     r.files.push_back(dir / "tradeoff.png");
   }
   return r;
+}
+
+std::vector<StudyRun> study_runs(const std::string& suite, const SuiteOptions& o) {
+  require_suite(suite);
+  std::vector<StudyRun> runs;
+  const auto add = [&](const StudyCase& c, const SuiteOptions& options) { runs.push_back({c, options}); };
+  if (suite == "compare") add(bentheim_sph, o), add(bentheim_fem, o);
+  for (const StudyRow& row : suite == "resolution" ? resolution_rows(o)
+                             : suite == "length_scale" ? length_scale_rows(o)
+                                                       : std::vector<StudyRow>{})
+    add(row.study, o);
+  if (suite == "readings")
+    for (const Reading& reading : readings()) {
+      for (const std::string& scene : tuffeau_scenes) add(tuffeau_case(scene, reading), o);
+      add(bentheim_case(reading), o);
+    }
+  if (suite == "tradeoff")
+    for (const std::vector<Setting>& settings : tradeoff_settings()) {  // the reference first, as the study makes them
+      add(settings.back().study, tradeoff_options(o));
+      for (std::size_t k = 0; k + 1 < settings.size(); ++k) add(settings[k].study, tradeoff_options(o));
+    }
+  return runs;
 }
 
 }  // namespace crushband::verification

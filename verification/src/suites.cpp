@@ -2,6 +2,7 @@
 // the band-width fit on synthetic profiles. Each writes CSV + PNG and returns its findings.
 #include "crushband/verification/suites.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <map>
@@ -15,6 +16,8 @@
 #include "crushband/verification/kernel_moments.hpp"
 #include "crushband/verification/laplacian.hpp"
 #include "crushband/verification/stability.hpp"
+#include "crushband/verification/studies.hpp"
+#include "crushband/verification/study_jobs.hpp"
 #include "crushband/verification/suite_text.hpp"
 
 namespace crushband::verification {
@@ -27,19 +30,39 @@ const std::vector<std::string>& suite_names() {
   return names;
 }
 
+void require_suite(const std::string& name) {
+  const auto& names = suite_names();
+  if (std::find(names.begin(), names.end(), name) != names.end()) return;
+  std::string list;
+  for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+  throw scene::InputError("verify: unknown suite '" + name + "' (one of " + list + ")");
+}
+
+namespace {
+// How many of the runs the cache does not hold finished.
+std::size_t unfinished(const std::vector<StudyRun>& runs) {
+  return std::size_t(std::count_if(runs.begin(), runs.end(), [](const StudyRun& r) { return !run_command(r).empty(); }));
+}
+}  // namespace
+
 SuiteReport run_suite(const std::string& name, const SuiteOptions& o) {
   static const std::map<std::string, std::function<SuiteReport(const SuiteOptions&)>> suites = {
       {"kernel", kernel_suite},         {"laplacian", laplacian_suite},       {"stability", stability_suite},
       {"bandwidth", bandwidth_suite},   {"compare", compare_suite},           {"resolution", resolution_suite},
       {"length_scale", length_scale_suite}, {"readings", readings_suite},     {"tradeoff", tradeoff_suite}};
-  const auto it = suites.find(name);
-  if (it == suites.end()) {
-    std::string list;
-    for (const auto& n : suite_names()) list += (list.empty() ? "" : ", ") + n;
-    throw scene::InputError("verify: unknown suite '" + name + "' (one of " + list + ")");
-  }
+  const std::vector<StudyRun> runs = study_runs(name, o);
   fs::create_directories(o.out / name);
-  return it->second(o);
+  const std::size_t missing = unfinished(runs);
+  if (o.jobs > 1) make_runs_in_child_processes(runs, o);
+  const std::size_t here = unfinished(runs);
+  SuiteReport r = suites.at(name)(o);
+  if (!runs.empty()) {
+    std::string line = "solver runs: " + std::to_string(runs.size()) + ", " + std::to_string(runs.size() - missing) +
+                       " found finished in the cache, ";
+    if (o.jobs > 1) line += std::to_string(missing - here) + " made in " + std::to_string(o.jobs) + " child processes at once, ";
+    r.lines.push_back(line + std::to_string(here) + " made in this process");
+  }
+  return r;
 }
 
 SuiteReport kernel_suite(const SuiteOptions& o) {

@@ -34,7 +34,24 @@ struct CaseResult {
 
 // The scene with the study's overrides, then the options' (final strain, SPH speed scale, --set).
 std::vector<std::string> case_overrides(const StudyCase& c, const SuiteOptions& o);
+// The run's folder in the cache: <runs>/<tag><the study settings>.
+std::filesystem::path run_dir(const StudyCase& c, const SuiteOptions& o);
+// The finished run of the cache folder, else the run made here (resumed from its checkpoint when
+// it was interrupted). Its measures are read from the folder's summary.json whoever made it (this
+// process, `crushband verify --jobs` or a line of `--plan` run by hand).
 CaseResult run_case(const StudyCase& c, const SuiteOptions& o);
+
+// One solver run of a study: the case under the options the study makes it with.
+struct StudyRun {
+  StudyCase study;
+  SuiteOptions options;
+};
+// The runs of a suite, in the order it makes them (none for the analytic suites).
+std::vector<StudyRun> study_runs(const std::string& suite, const SuiteOptions& o);
+// The `crushband run|fem` arguments (without the program) that make the run as run_case would:
+// SCENE --out DIR --set ... (with --overwrite when the folder holds another run), or --resume DIR
+// for an interrupted one; empty when the cache holds it finished.
+std::vector<std::string> run_command(const StudyRun& run);
 
 // γ_a of the first curve row whose crushed fraction (d ≥ 0.5) reaches `fraction`; −1 if none.
 double first_band_strain(const std::filesystem::path& curve_csv, double fraction = 0.01);

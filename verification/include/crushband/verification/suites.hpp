@@ -18,6 +18,8 @@ struct SuiteOptions {
   std::vector<std::string> overrides;        // KEY=VALUE applied to every scene of the study
   bool figures = true;                       // also the figures of every solver run
   std::string version;
+  int jobs = 1;                    // solver runs at once: above 1, as child processes of `program`
+  std::filesystem::path program;   // the crushband binary the child processes run
 };
 
 struct SuiteReport {
@@ -35,6 +37,8 @@ class StudyInterrupted : public std::runtime_error {
 };
 
 const std::vector<std::string>& suite_names();
+// Throws InputError naming the suites when `name` is none of them.
+void require_suite(const std::string& name);
 SuiteReport run_suite(const std::string& name, const SuiteOptions& options);
 
 SuiteReport kernel_suite(const SuiteOptions& options);
