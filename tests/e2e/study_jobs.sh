@@ -20,7 +20,7 @@ grep -q 'solver runs: 2, 0 found finished in the cache, 2 made in this process' 
 
 study_in hand --plan plan.txt
 [ ! -e "$out/hand/runs" ] || fail "--plan made runs: $(ls "$out/hand/runs")"
-planned=$(grep -o -- '--out [^ ]*' "$out/hand/plan.txt" | cut -d' ' -f2 | sort)
+planned=$({ grep -o -- '--out [^ ]*' "$out/hand/plan.txt" || true; } | cut -d' ' -f2 | sort)
 [ "$planned" = "$(folders one)" ] || fail "the plan's folders: $planned; the suite's: $(folders one)"
 echo "ok: the plan lists the suite's $(wc -l < "$out/hand/plan.txt") runs and runs nothing"
 (cd "$out/hand" && bash plan.txt > hand.log 2>&1) || fail "the plan's lines: $(tail -3 "$out/hand/hand.log")"
@@ -43,7 +43,7 @@ echo "ok: --jobs 2 made both runs in child processes and wrote the table of --jo
 # A bad --jobs or --plan is an input error (exit 2) that says why.
 check_refused() {
   local rc=0 message=$1; shift
-  "$exe" "${study[@]}" "$@" > "$out/refused.log" 2>&1 || rc=$?
+  (cd "$out" && "$exe" "${study[@]}" "$@") > "$out/refused.log" 2>&1 || rc=$?
   [ "$rc" -eq 2 ] && grep -q "$message" "$out/refused.log" || fail "$*: exit $rc, $(cat "$out/refused.log")"
 }
 check_refused 'must be in' --jobs 0
