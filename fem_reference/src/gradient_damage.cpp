@@ -27,6 +27,7 @@
 #include <deal.II/lac/sparse_matrix.h>
 #include <deal.II/lac/vector.h>
 #include <deal.II/numerics/data_out.h>
+#include <deal.II/numerics/matrix_tools.h>
 #include <deal.II/numerics/vector_tools.h>
 
 #include <boost/archive/binary_iarchive.hpp>
@@ -461,18 +462,8 @@ void GradientDamageSolver::Impl::setup_projection() {
   DoFTools::make_sparsity_pattern(projection_dofs, p, projection_constraints, false);
   projection_sparsity.copy_from(p);
   projection_mass.reinit(projection_sparsity);
-  FEValues<2> v(projection_fe, quadrature, update_values | update_JxW_values);
-  FullMatrix<double> local(projection_fe.n_dofs_per_cell(), projection_fe.n_dofs_per_cell());
-  std::vector<types::global_dof_index> dofs(projection_fe.n_dofs_per_cell());
-  for (const auto& cell : projection_dofs.active_cell_iterators()) {
-    v.reinit(cell);
-    local = 0.0;
-    for (unsigned q = 0; q < quadrature.size(); ++q)
-      for (unsigned i = 0; i < local.m(); ++i)
-        for (unsigned j = 0; j < local.n(); ++j) local(i, j) += v.shape_value(i, q) * v.shape_value(j, q) * v.JxW(q);
-    cell->get_dof_indices(dofs);
-    projection_constraints.distribute_local_to_global(local, dofs, projection_mass);
-  }
+  MatrixCreator::create_mass_matrix(projection_dofs, quadrature, projection_mass,
+                                    static_cast<const Function<2>*>(nullptr), projection_constraints);
 }
 
 // Which dofs are ε̄, which are u_y (with the y of their support points, for the predictor) and
@@ -539,22 +530,12 @@ void GradientDamageSolver::Impl::setup_quadrature_history() {
   }
 }
 
-// M = ∫ ρ φ_i·φ_j over the u shapes, unconstrained: E_kin = ½ vᵀMv.
+// M = ∫ ρ φ_i·φ_j, unconstrained: E_kin = ½ vᵀMv.
 void GradientDamageSolver::Impl::assemble_mass_matrix() {
   mass_matrix.reinit(full_sparsity);
-  FEValues<2> v(fe, quadrature, update_values | update_JxW_values);
-  FullMatrix<double> local(fe.n_dofs_per_cell(), fe.n_dofs_per_cell());
-  std::vector<types::global_dof_index> dofs(fe.n_dofs_per_cell());
-  for (const auto& cell : dof_handler.active_cell_iterators()) {
-    v.reinit(cell);
-    local = 0.0;
-    for (unsigned q = 0; q < quadrature.size(); ++q)
-      for (const unsigned i : u_shapes)
-        for (const unsigned j : u_shapes)
-          local(i, j) += density * (v[displacement].value(i, q) * v[displacement].value(j, q)) * v.JxW(q);
-    cell->get_dof_indices(dofs);
-    mass_matrix.add(dofs, local);
-  }
+  // Every component's ∫ φ_i·φ_j; the ε̄ block never counts, since v is 0 there.
+  MatrixCreator::create_mass_matrix(dof_handler, quadrature, mass_matrix);
+  mass_matrix *= density;
 }
 
 // u_x of the bottom vertex nearest x = 0 (vertex dofs of the system: u_x, u_y, then ε̄).
