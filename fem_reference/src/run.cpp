@@ -8,6 +8,7 @@
 #include <iostream>
 #include <optional>
 #include <stdexcept>
+#include <string>
 
 #include "crushband/fem/checkpoint.hpp"
 #include "crushband/fem/gradient_damage.hpp"
@@ -45,6 +46,22 @@ void adapt_after_step(LoadPathState& s, const NewtonReport& r, const GradientDam
   }
 }
 
+// --verbose: one load step's Newton residuals (u, ε̄) on stderr.
+void print_newton_report(const NewtonReport& r, double strain, const char* step, double size) {
+  std::fprintf(stderr, "gamma_a %.6e, %s %.3e: %s after %d:", strain, step, size, r.converged ? "converged" : "failed",
+               r.iterations);
+  for (std::size_t k = 0; k < r.residuals.size(); ++k)
+    std::fprintf(stderr, " (%.1e, %.1e)", r.residuals[k], r.nonlocal_residuals[k]);
+  std::fprintf(stderr, "%s%s\n", r.failure.empty() ? "" : " ", r.failure.c_str());
+}
+
+// Why a path stopped: its step fell below the minimum, after the Newton failure `r`.
+std::string below_minimum(const NewtonReport& r, const char* what, double size, double minimum, double strain) {
+  char text[200];
+  std::snprintf(text, sizeof text, "%s %.3g below its minimum %.3g at gamma_a = %.6g (", what, size, minimum, strain);
+  return text + r.failure + ")";
+}
+
 }  // namespace
 
 LoadPathResult follow_load_path(GradientDamageSolver& solver, const scene::Scene& scene, double target,
@@ -55,17 +72,10 @@ LoadPathResult follow_load_path(GradientDamageSolver& solver, const scene::Scene
   const double H = scene.geometry.height, direction = target >= 0.0 ? 1.0 : -1.0;
   LoadPathResult out;
   auto report = [&](const NewtonReport& r, const char* step, double size) {
-    if (!verbose) return;
-    std::fprintf(stderr, "gamma_a %.6e, %s %.3e: %s after %d:", s.strain, step, size,
-                 r.converged ? "converged" : "failed", r.iterations);
-    for (std::size_t k = 0; k < r.residuals.size(); ++k)
-      std::fprintf(stderr, " (%.1e, %.1e)", r.residuals[k], r.nonlocal_residuals[k]);
-    std::fprintf(stderr, "%s%s\n", r.failure.empty() ? "" : " ", r.failure.c_str());
+    if (verbose) print_newton_report(r, s.strain, step, size);
   };
   auto stop = [&](const NewtonReport& r, const char* what, double size, double minimum) {
-    char text[200];
-    std::snprintf(text, sizeof text, "%s %.3g below its minimum %.3g at gamma_a = %.6g (", what, size, minimum, s.strain);
-    out.diagnostic = text + r.failure + ")";
+    out.diagnostic = below_minimum(r, what, size, minimum, s.strain);
     return out;
   };
   while (direction * (target - s.strain) > std::abs(target) * 1e-12) {

@@ -128,6 +128,41 @@ SuiteReport kernel_suite(const SuiteOptions& o) {
   return r;
 }
 
+// The error at k_h = 6.4, where the lattice error has vanished, at h = 0.16, 0.08, 0.04: O(h²).
+std::string laplacian_continuum_floor() {
+  const double h[] = {0.16, 0.08, 0.04};
+  double floor[3];
+  for (int k = 0; k < 3; ++k) {
+    LaplacianSetup setup;
+    setup.cells = int(std::lround(6.4 / h[k]));  // k_h = 6.4, where the lattice error has vanished
+    setup.h = h[k];
+    floor[k] = morris_laplacian_error(setup).l2;
+  }
+  return "continuum floor at fixed h (k_h = 6.4): " + number(floor[0], 3) + ", " + number(floor[1], 3) + ", " +
+         number(floor[2], 3) + " at h = 0.16, 0.08, 0.04: orders " +
+         number(std::log(floor[0] / floor[1]) / std::log(2.0), 3) + ", " +
+         number(std::log(floor[1] / floor[2]) / std::log(2.0), 3) + " (O(h^2))";
+}
+
+// The two panels of laplacian.png: refinement at fixed k_h, and at fixed h.
+fs::path write_laplacian_figure(const fs::path& dir) {
+  const fs::path csv = dir / "laplacian.csv";
+  auto series = [&](int id, const std::string& x, const std::string& title) {
+    return io::rows_where({csv, x, "l2_error", title}, "series", id);
+  };
+  io::Panel lattice{"Morris Laplacian, refinement at fixed k_h = 1.5", "Δ", "relative L2 error", "",
+                    {series(1, "delta", "sine, lattice"), series(2, "delta", "quadratic, lattice"),
+                     series(6, "delta", "sine, 5 % disorder"), series(7, "delta", "sine, 20 % disorder"),
+                     series(8, "delta", "quadratic, free-surface row")}};
+  lattice.log_x = lattice.log_y = true;
+  io::Panel fixed{"sine, refinement at fixed h: the error falls to the continuum floor O(h²)", "k_h = h/Δ",
+                  "relative L2 error", "",
+                  {series(3, "kh", "h = 0.16"), series(4, "kh", "h = 0.08"), series(5, "kh", "h = 0.04")}};
+  fixed.log_x = fixed.log_y = true;
+  io::write_figure(dir / "laplacian.png", {lattice, fixed});
+  return dir / "laplacian.png";
+}
+
 SuiteReport laplacian_suite(const SuiteOptions& o) {
   const fs::path dir = o.out / "laplacian";
   SuiteReport r;
@@ -170,105 +205,85 @@ SuiteReport laplacian_suite(const SuiteOptions& o) {
     }
     r.lines.push_back(s.what + ": L2 errors " + errors + "; orders " + orders);
   }
-  {
-    const double h[] = {0.16, 0.08, 0.04};
-    double floor[3];
-    for (int k = 0; k < 3; ++k) {
-      LaplacianSetup setup;
-      setup.cells = int(std::lround(6.4 / h[k]));  // k_h = 6.4, where the lattice error has vanished
-      setup.h = h[k];
-      floor[k] = morris_laplacian_error(setup).l2;
-    }
-    r.lines.push_back("continuum floor at fixed h (k_h = 6.4): " + number(floor[0], 3) + ", " + number(floor[1], 3) + ", " +
-                      number(floor[2], 3) + " at h = 0.16, 0.08, 0.04: orders " +
-                      number(std::log(floor[0] / floor[1]) / std::log(2.0), 3) + ", " +
-                      number(std::log(floor[1] / floor[2]) / std::log(2.0), 3) + " (O(h^2))");
-  }
+  r.lines.push_back(laplacian_continuum_floor());
   r.lines.push_back("seed of the disordered lattices: 20261214");
   r.files = {dir / "laplacian.csv"};
-  if (o.figures) {
-    const fs::path csv = dir / "laplacian.csv";
-    auto series = [&](int id, const std::string& x, const std::string& title) {
-      return io::rows_where({csv, x, "l2_error", title}, "series", id);
-    };
-    io::Panel lattice{"Morris Laplacian, refinement at fixed k_h = 1.5", "Δ", "relative L2 error", "",
-                         {series(1, "delta", "sine, lattice"), series(2, "delta", "quadratic, lattice"),
-                          series(6, "delta", "sine, 5 % disorder"), series(7, "delta", "sine, 20 % disorder"),
-                          series(8, "delta", "quadratic, free-surface row")}};
-    lattice.log_x = lattice.log_y = true;
-    io::Panel fixed{"sine, refinement at fixed h: the error falls to the continuum floor O(h²)", "k_h = h/Δ",
-                       "relative L2 error", "",
-                       {series(3, "kh", "h = 0.16"), series(4, "kh", "h = 0.08"), series(5, "kh", "h = 0.04")}};
-    fixed.log_x = fixed.log_y = true;
-    io::write_figure(dir / "laplacian.png", {lattice, fixed});
-    r.files.push_back(dir / "laplacian.png");
-  }
+  if (o.figures) r.files.push_back(write_laplacian_figure(dir));
   return r;
+}
+
+// The explicit gradient form's factor on the checkerboard mode against l/Δ (Eq. 33).
+void checkerboard_table(const fs::path& dir, std::vector<std::string>& lines) {
+  const std::vector<double> ratios = {0.25, 0.5, 0.59, 0.75, 0.83, 1.0, 1.5, 2.0, 2.5, 3.0};
+  io::CsvWriter t(dir / "gradient_checkerboard.csv", {"l_over_delta", "interior_factor", "edge_factor"});
+  std::string line;
+  for (const CheckerboardFactor& f : checkerboard_factors(1.5, ratios)) {
+    t.row({f.l_over_delta, f.interior, f.edge});
+    line += (line.empty() ? "" : ", ") + number(f.l_over_delta, 2) + ": " + number(f.interior, 3);
+  }
+  const double lambda = lattice_moments(2, 1.5).checkerboard_eigenvalue;
+  lines.push_back("explicit gradient form (Eq. 33) on the checkerboard mode, k_h = 1.5, factor 1 + l^2 lambda with lambda = " +
+                  number(lambda, 4) + "/delta^2; l/delta: factor " + line);
+  lines.push_back("the factor flips sign beyond l = " + number(1.0 / std::sqrt(-lambda), 3) +
+                  " delta and amplifies particle noise (|factor| > 1) beyond l = " + number(std::sqrt(-2.0 / lambda), 3) +
+                  " delta; l^2 = A2 is l = " + number(std::sqrt(5.0 * 1.5 * 1.5 / 36.0), 3) + " delta");
+}
+
+// The particle-scale roughness of ε̄ over ε_eq in Bentheim runs of the gradient model.
+void gradient_noise_table(const SuiteOptions& o, const fs::path& dir, std::vector<std::string>& lines) {
+  io::CsvWriter t(dir / "gradient_noise_in_run.csv",
+                     {"l_over_delta", "roughness_ratio", "predicted_factor", "solver_factor"});
+  for (double l : {0.5, 1.0, 3.0}) {
+    std::vector<std::string> set = o.overrides;
+    set.insert(set.end(), {"damage.model=\"gradient\"", "damage.driver=\"total\"", "damage.l_over_delta=" + number(l, 3)});
+    const scene::Scene s = scene::load_scene(o.cases / "bentheim_notched.toml", set);
+    const NoiseAmplification a = gradient_noise_in_run(s, 3000);
+    t.row({a.l_over_delta, a.roughness_ratio, a.predicted, a.solver_factor});
+    lines.push_back("Bentheim, gradient damage (driver total, to see eps_eq from the first step), l = " + number(l, 2) +
+                    " delta, after 3000 steps: particle-scale roughness of eps_bar / of eps_eq = " +
+                    number(a.roughness_ratio, 3) + " (checkerboard factor " + number(a.predicted, 3) +
+                    "; the solver's check " + number(a.solver_factor, 3) + (a.solver_factor < 0.0 ? ", it warns)" : ", no warning)"));
+  }
+}
+
+// The Courant limit of the elastic Bentheim scene: C0 up in steps of 0.1, then bisection.
+void courant_table(const scene::Scene& base, const fs::path& dir, std::vector<std::string>& lines) {
+  io::CsvWriter t(dir / "courant.csv", {"C0", "stable", "steps", "max_speed_over_wave_speed"});
+  const long steps = 3000;
+  double stable = 0.0, unstable = 0.0;
+  std::string first_diagnostic;
+  for (double c = 0.1; c <= 2.0 + 1e-9; c += 0.1) {
+    const CourantTrial trial = courant_trial(base, c, steps);
+    t.row({trial.courant, trial.stable ? 1.0 : 0.0, double(trial.steps), trial.max_speed_over_wave_speed});
+    if (!trial.stable) {
+      unstable = c, first_diagnostic = trial.diagnostic;
+      break;
+    }
+    stable = c;
+  }
+  if (unstable > 0.0) {
+    while (unstable - stable > 0.01) {
+      const double c = 0.5 * (stable + unstable);
+      const CourantTrial trial = courant_trial(base, c, steps);
+      t.row({trial.courant, trial.stable ? 1.0 : 0.0, double(trial.steps), trial.max_speed_over_wave_speed});
+      (trial.stable ? stable : unstable) = c;
+      if (!trial.stable) first_diagnostic = trial.diagnostic;
+    }
+    lines.push_back("CFL, elastic Bentheim scene (damage and plasticity off), " + std::to_string(steps) +
+                    " steps: stable at C0 = " + number(stable, 4) + ", unstable at C0 = " + number(unstable, 4) +
+                    " (" + first_diagnostic + "); the paper uses C0 = 0.1, a margin of " + number(stable / 0.1, 2) + "x");
+  } else {
+    lines.push_back("CFL: the elastic Bentheim scene stays stable up to C0 = 2 over " + std::to_string(steps) + " steps");
+  }
 }
 
 SuiteReport stability_suite(const SuiteOptions& o) {
   const fs::path dir = o.out / "stability";
   SuiteReport r;
-  const std::vector<double> ratios = {0.25, 0.5, 0.59, 0.75, 0.83, 1.0, 1.5, 2.0, 2.5, 3.0};
-  {
-    io::CsvWriter t(dir / "gradient_checkerboard.csv", {"l_over_delta", "interior_factor", "edge_factor"});
-    std::string line;
-    for (const CheckerboardFactor& f : checkerboard_factors(1.5, ratios)) {
-      t.row({f.l_over_delta, f.interior, f.edge});
-      line += (line.empty() ? "" : ", ") + number(f.l_over_delta, 2) + ": " + number(f.interior, 3);
-    }
-    const double lambda = lattice_moments(2, 1.5).checkerboard_eigenvalue;
-    r.lines.push_back("explicit gradient form (Eq. 33) on the checkerboard mode, k_h = 1.5, factor 1 + l^2 lambda with lambda = " +
-                      number(lambda, 4) + "/delta^2; l/delta: factor " + line);
-    r.lines.push_back("the factor flips sign beyond l = " + number(1.0 / std::sqrt(-lambda), 3) +
-                      " delta and amplifies particle noise (|factor| > 1) beyond l = " + number(std::sqrt(-2.0 / lambda), 3) +
-                      " delta; l^2 = A2 is l = " + number(std::sqrt(5.0 * 1.5 * 1.5 / 36.0), 3) + " delta");
-  }
+  checkerboard_table(dir, r.lines);
   const scene::Scene base = scene::load_scene(o.cases / "bentheim_notched.toml", o.overrides);
-  {
-    io::CsvWriter t(dir / "gradient_noise_in_run.csv",
-                       {"l_over_delta", "roughness_ratio", "predicted_factor", "solver_factor"});
-    for (double l : {0.5, 1.0, 3.0}) {
-      std::vector<std::string> set = o.overrides;
-      set.insert(set.end(), {"damage.model=\"gradient\"", "damage.driver=\"total\"", "damage.l_over_delta=" + number(l, 3)});
-      const scene::Scene s = scene::load_scene(o.cases / "bentheim_notched.toml", set);
-      const NoiseAmplification a = gradient_noise_in_run(s, 3000);
-      t.row({a.l_over_delta, a.roughness_ratio, a.predicted, a.solver_factor});
-      r.lines.push_back("Bentheim, gradient damage (driver total, to see eps_eq from the first step), l = " + number(l, 2) +
-                        " delta, after 3000 steps: particle-scale roughness of eps_bar / of eps_eq = " +
-                        number(a.roughness_ratio, 3) + " (checkerboard factor " + number(a.predicted, 3) +
-                        "; the solver's check " + number(a.solver_factor, 3) + (a.solver_factor < 0.0 ? ", it warns)" : ", no warning)"));
-    }
-  }
-  {
-    io::CsvWriter t(dir / "courant.csv", {"C0", "stable", "steps", "max_speed_over_wave_speed"});
-    const long steps = 3000;
-    double stable = 0.0, unstable = 0.0;
-    std::string first_diagnostic;
-    for (double c = 0.1; c <= 2.0 + 1e-9; c += 0.1) {
-      const CourantTrial trial = courant_trial(base, c, steps);
-      t.row({trial.courant, trial.stable ? 1.0 : 0.0, double(trial.steps), trial.max_speed_over_wave_speed});
-      if (!trial.stable) {
-        unstable = c, first_diagnostic = trial.diagnostic;
-        break;
-      }
-      stable = c;
-    }
-    if (unstable > 0.0) {
-      while (unstable - stable > 0.01) {
-        const double c = 0.5 * (stable + unstable);
-        const CourantTrial trial = courant_trial(base, c, steps);
-        t.row({trial.courant, trial.stable ? 1.0 : 0.0, double(trial.steps), trial.max_speed_over_wave_speed});
-        (trial.stable ? stable : unstable) = c;
-        if (!trial.stable) first_diagnostic = trial.diagnostic;
-      }
-      r.lines.push_back("CFL, elastic Bentheim scene (damage and plasticity off), " + std::to_string(steps) +
-                        " steps: stable at C0 = " + number(stable, 4) + ", unstable at C0 = " + number(unstable, 4) +
-                        " (" + first_diagnostic + "); the paper uses C0 = 0.1, a margin of " + number(stable / 0.1, 2) + "x");
-    } else {
-      r.lines.push_back("CFL: the elastic Bentheim scene stays stable up to C0 = 2 over " + std::to_string(steps) + " steps");
-    }
-  }
+  gradient_noise_table(o, dir, r.lines);
+  courant_table(base, dir, r.lines);
   r.files = {dir / "gradient_checkerboard.csv", dir / "gradient_noise_in_run.csv", dir / "courant.csv"};
   if (o.figures) {
     const fs::path csv = dir / "gradient_checkerboard.csv";
