@@ -325,7 +325,7 @@ const CLI::Validator a_writable_file(
 void add_verify(CLI::App& app, VerifyCommand& c, CLI::App*& sub) {
   sub = app.add_subcommand("verify", "Run a verification suite: CSV tables, PNG figures and a summary");
   sub->add_option("SUITE", c.suite, "kernel, laplacian, stability, bandwidth, compare, resolution, length_scale, "
-                                    "readings or tradeoff")->required();
+                                    "readings, tradeoff or paper")->required();
   sub->add_option("--out", c.options.out, "directory of the suites' tables and figures (default out/verify)");
   sub->add_option("--cases", c.options.cases, "directory of the shipped scenes (default cases)");
   sub->add_option("--runs", c.options.runs, "solver runs of the studies, reused when unchanged (default out/runs)");
@@ -334,6 +334,9 @@ void add_verify(CLI::App& app, VerifyCommand& c, CLI::App*& sub) {
   sub->add_option("--speed-scale", c.speed_scale, "coarser SPH time scaling for the studies' runs")->check(in(at_least_one));
   sub->add_option("--set", c.options.overrides, set_help + ", for every scene of the study");
   sub->add_flag("--no-figures", c.no_figures, "skip the figures of the solver runs");
+  sub->add_option("--tier", c.options.tier, "paper suite: full (the paper's settings, default) or quick (C0 = 0.5, "
+                                            "speed scale 2000: 10x fewer steps)")
+      ->check(CLI::IsMember({"quick", "full"}));
   sub->add_option("--jobs", c.options.jobs, "solver runs at once, each a child process with cores/N threads (default 1: "
                                             "one after the other in this process)")
       ->check(in(at_least_one));
@@ -348,6 +351,8 @@ int run_verify(VerifyCommand c, const Build& build, const std::string& program) 
   if (c.speed_scale > 0.0) c.options.speed_scale = c.speed_scale;
   c.options.figures = !c.no_figures;
   c.options.version = build.version;
+  if (c.suite != "paper" && c.options.tier != "full")
+    throw scene::InputError("--tier " + c.options.tier + ": tiers are the paper suite's; " + c.suite + " has none");
   if (!c.plan.empty()) {
     const std::size_t lines = verification::write_plan(c.plan, verification::study_runs(c.suite, c.options), program);
     std::cout << "wrote " << c.plan.string() << ": " << lines << " runs of " << c.suite

@@ -37,7 +37,8 @@ target_link_libraries(scene_tests PRIVATE scene)
 crushband_test(verification_tests verification/material_point_driver_test.cpp verification/band_width_test.cpp
   verification/compare_test.cpp verification/kernel_moments_test.cpp verification/laplacian_test.cpp
   verification/stability_test.cpp verification/studies_test.cpp verification/paper_test.cpp
-  verification/sph_point_test.cpp verification/band_angles_test.cpp verification/scorecard_test.cpp)
+  verification/sph_point_test.cpp verification/band_angles_test.cpp verification/scorecard_test.cpp
+  verification/particle_order_test.cpp)
 target_compile_definitions(verification_tests PRIVATE CRUSHBAND_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(verification_tests PRIVATE verification)
 
@@ -77,6 +78,7 @@ crushband_scene_script(e2e.run_integrity run_integrity.sh e2e 300)
 crushband_scene_script(e2e.fem_resume fem_resume.sh e2e 300)
 
 crushband_scene_script(e2e.study_jobs study_jobs.sh e2e 120)
+crushband_scene_script(e2e.paper_quick paper_quick.sh e2e 300)
 # The outputs in other clients: meshio reads the SPH and FEM series; ParaView (not in CI) draws
 # the damage map with its default reader, and the test skips where ParaView is missing.
 crushband_scene_script(e2e.client_outputs client_outputs.sh e2e 300)

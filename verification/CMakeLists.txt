@@ -2,6 +2,8 @@ add_library(verification
   src/material_point_driver.cpp
   src/band_width.cpp
   src/band_angles.cpp
+  src/particle_order.cpp
+  src/paper_suite.cpp
   src/scorecard.cpp
   src/compare.cpp
   src/kernel_moments.cpp

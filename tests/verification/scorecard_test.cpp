@@ -99,3 +99,13 @@ TEST(Scorecard, FemCountsWhereGivenAndIsAnEmptyCellWhereNot) {
   EXPECT_EQ(md[3], "| mode \\| σ_c = −2.5 MPa | §4.3, Fig. 14 | shear-enhanced compaction band | steep shear band | "
                    "shear-enhanced compaction band | exact | 2 | fail |");
 }
+
+TEST(Scorecard, AQuantityTheRunDidNotShowFailsAndReadsNone) {
+  const ScoreRow missing = row_of(ToleranceKind::onset_strain, 1.09, NAN);  // e.g. no band formed
+  EXPECT_FALSE(missing.pass);
+  const fs::path dir = crushband::testing::scratch_dir() / "scorecard_none";
+  write_scorecard_csv(dir / "scorecard.csv", std::vector<ScoreRow>{missing});
+  write_scorecard_markdown(dir / "scorecard.md", std::vector<ScoreRow>{missing});
+  EXPECT_EQ(csv_cells(lines_of(dir / "scorecard.csv")[1])[3], "none");
+  EXPECT_EQ(lines_of(dir / "scorecard.md")[2], "| quantity | §4.2, Fig. 8 | 1.09 | none |  | ±0.2 % of γ_a (absolute) | 1 | fail |");
+}

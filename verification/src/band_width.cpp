@@ -95,21 +95,41 @@ std::vector<double> sample_cells_on_vertical_line(std::span<const double> x, std
   return out;
 }
 
+namespace {
+
+std::vector<double> line_points(double spacing, double height) {
+  std::vector<double> s;
+  for (double y = 0.0; y <= height; y += 0.25 * spacing) s.push_back(y);
+  return s;
+}
+
+BandSection section(double x0, std::span<const double> s, const std::vector<double>& f) {
+  return {x0, fit_gaussian(s, f), fit_gaussian(s, f, true)};
+}
+
+}  // namespace
+
+std::vector<BandSection> band_widths_of_particles(std::span<const double> x, std::span<const double> y,
+                                                  std::span<const double> plastic_strain, double h,
+                                                  double spacing, double height, std::span<const double> xs) {
+  const std::vector<double> s = line_points(spacing, height);
+  std::vector<BandSection> out;
+  for (double x0 : xs) out.push_back(section(x0, s, sample_vertical_line(x, y, plastic_strain, h, x0, s)));
+  return out;
+}
+
 std::vector<BandSection> band_widths_of_run(const std::filesystem::path& run_dir, std::span<const double> xs) {
   const scene::Scene sc = scene::load_scene(run_dir / "scene.toml");
   const bool fem = std::filesystem::exists(run_dir / "final_cells.csv");
   if (fem ? !sc.fem : !sc.sph) throw std::runtime_error((run_dir / "scene.toml").string() + ": no section for this run");
   const auto data = io::read_csv(run_dir / (fem ? "final_cells.csv" : "final_particles.csv"));
-  const double spacing = fem ? sc.fem->element_size : sc.sph->spacing;
-  std::vector<double> s;
-  for (double y = 0.0; y <= sc.geometry.height; y += 0.25 * spacing) s.push_back(y);
+  if (!fem)
+    return band_widths_of_particles(data.at("x"), data.at("y"), data.at("eps_acc_p"), sc.sph->kh * sc.sph->spacing,
+                                    sc.sph->spacing, sc.geometry.height, xs);
+  const std::vector<double> s = line_points(sc.fem->element_size, sc.geometry.height);
   std::vector<BandSection> out;
-  for (double x0 : xs) {
-    const auto f = fem ? sample_cells_on_vertical_line(data.at("x"), data.at("y"), data.at("eps_acc_p"), x0, s)
-                       : sample_vertical_line(data.at("x"), data.at("y"), data.at("eps_acc_p"), sc.sph->kh * spacing,
-                                              x0, s);
-    out.push_back({x0, fit_gaussian(s, f), fit_gaussian(s, f, true)});
-  }
+  for (double x0 : xs)
+    out.push_back(section(x0, s, sample_cells_on_vertical_line(data.at("x"), data.at("y"), data.at("eps_acc_p"), x0, s)));
   return out;
 }
 

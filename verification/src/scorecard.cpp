@@ -19,10 +19,12 @@ const std::vector<std::string> scorecard_columns{"quantity", "source", "paper", 
 
 std::string source_text(const PaperSource& s) { return "§" + s.section + ", Fig. " + s.figure; }
 
-// A number with `digits` significant digits, or the shortest text that reads back to it (digits = 0).
+// A number with `digits` significant digits, or the shortest text that reads back to it (digits = 0);
+// "none" for NaN, a quantity the run did not show (no band, no onset).
 std::string value_text(const ScoreValue& v, int digits) {
   if (const auto* text = std::get_if<std::string>(&v)) return *text;
   const double x = std::get<double>(v);
+  if (std::isnan(x)) return "none";
   char buffer[64];
   if (digits > 0) {
     std::snprintf(buffer, sizeof buffer, "%.*g", digits, x);

@@ -177,6 +177,7 @@ std::string mode_category(const std::string& paper_mode) {
   if (paper_mode.find("steep") != std::string::npos) return "steep shear band";
   if (paper_mode.find("shear-enhanced") != std::string::npos) return "shear-enhanced compaction band";
   if (paper_mode.find("horizontal") != std::string::npos) return "horizontal compaction band";
+  if (paper_mode.find("neck") != std::string::npos) return "horizontal compaction band";  // Bentheim's θ study
   return paper_mode;
 }
 

@@ -167,6 +167,18 @@ std::vector<StudyRow> length_scale_rows(const SuiteOptions& o) {
 
 }  // namespace
 
+std::vector<StudyCase> resolution_cases(const SuiteOptions& o) {
+  std::vector<StudyCase> cases;
+  for (const StudyRow& row : resolution_rows(o)) cases.push_back(row.study);
+  return cases;
+}
+
+std::vector<StudyCase> length_scale_cases(const SuiteOptions& o) {
+  std::vector<StudyCase> cases;
+  for (const StudyRow& row : length_scale_rows(o)) cases.push_back(row.study);
+  return cases;
+}
+
 SuiteReport resolution_suite(const SuiteOptions& o) {
   return bentheim_study(o, "resolution", "delta [mm]", "delta_mm", resolution_rows(o));
 }
@@ -385,6 +397,8 @@ std::vector<StudyRun> study_runs(const std::string& suite, const SuiteOptions& o
       for (const std::string& scene : tuffeau_scenes) add(tuffeau_case(scene, reading), o);
       add(bentheim_case(reading), o);
     }
+  if (suite == "paper")
+    for (const StudyCase& c : paper_cases(o)) add(c, paper_tier_options(o));
   if (suite == "tradeoff")
     for (const std::vector<Setting>& settings : tradeoff_settings()) {  // the reference first, as the study makes them
       add(settings.back().study, tradeoff_options(o));

@@ -26,7 +26,8 @@ namespace fs = std::filesystem;
 
 const std::vector<std::string>& suite_names() {
   static const std::vector<std::string> names = {"kernel",       "laplacian", "stability", "bandwidth", "compare",
-                                                 "resolution",   "length_scale", "readings", "tradeoff"};
+                                                 "resolution",   "length_scale", "readings", "tradeoff",
+                                                 "paper"};
   return names;
 }
 
@@ -49,7 +50,8 @@ SuiteReport run_suite(const std::string& name, const SuiteOptions& o) {
   static const std::map<std::string, std::function<SuiteReport(const SuiteOptions&)>> suites = {
       {"kernel", kernel_suite},         {"laplacian", laplacian_suite},       {"stability", stability_suite},
       {"bandwidth", bandwidth_suite},   {"compare", compare_suite},           {"resolution", resolution_suite},
-      {"length_scale", length_scale_suite}, {"readings", readings_suite},     {"tradeoff", tradeoff_suite}};
+      {"length_scale", length_scale_suite}, {"readings", readings_suite},     {"tradeoff", tradeoff_suite},
+      {"paper", paper_suite}};
   const std::vector<StudyRun> runs = study_runs(name, o);
   fs::create_directories(o.out / name);
   const std::size_t missing = unfinished(runs);

@@ -32,6 +32,12 @@ struct BandSection {
   GaussianFit with_baseline;  // the same profile fitted with a constant baseline
 };
 
+// The band across the vertical lines x ∈ xs of particles (x, y, ε_acc^p), sampled every Δ/4 over
+// the height [0, height] by kernel interpolation with smoothing length h.
+std::vector<BandSection> band_widths_of_particles(std::span<const double> x, std::span<const double> y,
+                                                  std::span<const double> plastic_strain, double h,
+                                                  double spacing, double height, std::span<const double> xs);
+
 // The band across the vertical lines x ∈ xs at the end of a run in `run_dir` (its scene.toml and
 // final_particles.csv of an SPH run, or final_cells.csv of an FEM run), sampled every Δ/4 (SPH,
 // kernel interpolation with h = k_h Δ) or every element_size/4 (FEM, the value of the cell at the

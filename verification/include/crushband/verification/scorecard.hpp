@@ -60,7 +60,8 @@ struct ScoreRow {
 ScoreRow score(ScoreRow row);
 
 // The rows as written (both files): quantity, source ("§4.2, Fig. 8"), paper, SPH, FEM,
-// tolerance, tier, result ("pass"/"fail"). Markdown numbers have 4 significant digits; CSV
+// tolerance, tier, result ("pass"/"fail"). A NaN value (not measured: no band, no onset) reads
+// "none" and fails its row. Markdown numbers have 4 significant digits; CSV
 // numbers the shortest text that reads back to the same double, and CSV cells with a comma or a
 // quote are quoted (RFC 4180).
 void write_scorecard_markdown(const std::filesystem::path& file, std::span<const ScoreRow> rows);

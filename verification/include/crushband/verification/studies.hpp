@@ -48,6 +48,17 @@ struct StudyRun {
 };
 // The runs of a suite, in the order it makes them (none for the analytic suites).
 std::vector<StudyRun> study_runs(const std::string& suite, const SuiteOptions& o);
+// The runs of the paper's Bentheim studies, in the paper's order: Δ at fixed h (integral damage),
+// and l/Δ of the gradient model. Their tags are shared, so a run of one study serves the other.
+std::vector<StudyCase> resolution_cases(const SuiteOptions& o);
+std::vector<StudyCase> length_scale_cases(const SuiteOptions& o);
+
+// The runs of `verify paper` (docs/outputs.md), each once, and the options its tier makes them
+// with: "full" the scenes as shipped, "quick" sph.C0 = 0.5 and speed_scale 2000 (10× fewer steps)
+// unless the options set them.
+std::vector<StudyCase> paper_cases(const SuiteOptions& o);
+SuiteOptions paper_tier_options(const SuiteOptions& o);
+
 // The `crushband run|fem` arguments (without the program) that make the run as run_case would:
 // SCENE --out DIR --set ... (with --overwrite when the folder holds another run), or --resume DIR
 // for an interrupted one; empty when the cache holds it finished.
@@ -72,7 +83,8 @@ struct BandPattern {
 BandPattern band_pattern(std::span<const double> x, std::span<const double> y, std::span<const double> damage,
                          double spacing);
 
-// The paper's mode names (paper_results.toml, tuffeau.modes) in band_pattern's words.
+// The paper's mode names (cases/paper/figures.toml: tuffeau.modes, bentheim.grading_index) in
+// band_pattern's words; a band "in" or "through the neck" is horizontal.
 std::string mode_category(const std::string& paper_mode);
 
 }  // namespace crushband::verification

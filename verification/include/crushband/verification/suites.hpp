@@ -20,6 +20,7 @@ struct SuiteOptions {
   std::string version;
   int jobs = 1;                    // solver runs at once: above 1, as child processes of `program`
   std::filesystem::path program;   // the crushband binary the child processes run
+  std::string tier = "full";       // the paper suite's: "full" (the paper's settings) or "quick"
 };
 
 struct SuiteReport {
@@ -50,5 +51,6 @@ SuiteReport resolution_suite(const SuiteOptions& options);
 SuiteReport length_scale_suite(const SuiteOptions& options);
 SuiteReport readings_suite(const SuiteOptions& options);
 SuiteReport tradeoff_suite(const SuiteOptions& options);
+SuiteReport paper_suite(const SuiteOptions& options);
 
 }  // namespace crushband::verification

@@ -1,0 +1,51 @@
+#!/usr/bin/env bash
+# End-to-end: `crushband verify paper` on a tiny quick tier (every paper run, coarsened with
+# --set to Δ = 1.5 mm and γ_a = 0.05 %): the plan lists each run once with the tier's settings,
+# the suite writes one scorecard row per scored quantity with its tier, the particle order of
+# both kernel-correction runs, the band-growth table and a figure sheet per run. No band forms at
+# this travel, so every measured row fails and reads "none" where nothing was measured: this
+# checks the plumbing; the measures have their own tests (BandAngles.*, ParticleOrder.*, ...).
+set -euo pipefail
+export OMP_NUM_THREADS=1  # 24 small runs: threads would only wait for each other
+exe=$1 cases=$2 out=$(mktemp -d)
+trap 'rm -rf "$out"' EXIT
+fail() { echo "FAIL: $1"; exit 1; }
+suite=(verify paper --cases "$cases" --runs runs --out verify --final-strain 5e-4
+       --set sph.delta=1.5e-3 --set sph.output_interval=1e-4)
+cd "$out"
+
+"$exe" "${suite[@]}" --tier quick --plan quick.txt > plan.log
+"$exe" "${suite[@]}" --plan full.txt > plan.log
+runs=24  # 4 Δ + 5 l + 2 more θ + kernel correction + 3 Berea + 9 Tuffeau (the shipped Bentheim once)
+[ "$(wc -l < quick.txt)" -eq $runs ] || fail "the quick plan has $(wc -l < quick.txt) runs, not $runs"
+[ "$(grep -o -- '--out [^ ]*' quick.txt | sort -u | wc -l)" -eq $runs ] || fail "a run is planned twice"
+[ "$(grep -c 'sph.C0=0.5' quick.txt)" -eq $runs ] && [ "$(grep -c 'sph.speed_scale=2000' quick.txt)" -eq $runs ] ||
+  fail "the quick tier's settings are missing from a line: $(head -1 quick.txt)"
+! grep -q 'sph.C0=0.5' full.txt || fail "the full tier carries the quick tier's time step"
+echo "ok: the plans list $runs runs, each once, with their tier's settings"
+
+"$exe" "${suite[@]}" --tier quick > suite.log 2>&1 || fail "the suite: $(tail -3 suite.log)"
+grep -q "solver runs: $runs, 0 found finished in the cache, $runs made in this process" suite.log ||
+  fail "$(grep 'solver runs' suite.log)"
+card=verify/paper/scorecard.csv rows=33  # 4 + 5 widths, 3 θ modes, 3 × 3 Berea, 7 modes + 5 Tuffeau onsets/angles
+[ "$(($(wc -l < $card) - 1))" -eq $rows ] || fail "$card has $(($(wc -l < $card) - 1)) rows, not $rows"
+[ "$(grep -c ',quick; SPH speed scale 2000;' $card)" -eq $rows ] || fail "a row does not name its tier"
+[ "$(grep -c '^| ' verify/paper/scorecard.md)" -eq $((rows + 2)) ] || fail "scorecard.md is not the CSV's table"
+grep -q '^Tuffeau -2.5 MPa: first band (1 % of particles crushed) at gamma_a \[%\],.*,1.09,none,,' $card ||
+  fail "an onset that did not happen does not read none: $(grep 'first band' $card | head -1)"
+grep -q 'scorecard: 33 rows, ' suite.log || fail "no scorecard line in the summary"
+echo "ok: the scorecard has its $rows rows with the tier"
+
+order=verify/paper/particle_order.csv
+[ "$(wc -l < $order)" -eq 5 ] && grep -q '^bentheim_notched_kernel_correction,true,outside the band,' $order ||
+  fail "particle order: $(cat $order)"
+head -1 verify/paper/band_growth.csv | grep -q '^run_index,run,axial_strain_pct,crushed_fraction,fwhm_x-6_mm' ||
+  fail "band_growth.csv: $(head -1 verify/paper/band_growth.csv)"
+for png in eps_acc_p damage curve; do
+  [ "$(find verify/paper/sheets -name "$png.png" | wc -l)" -eq $runs ] || fail "not every run has its $png sheet"
+done
+echo "ok: particle order, band growth and $runs figure sheets written"
+
+rc=0; "$exe" verify kernel --tier quick > refused.log 2>&1 || rc=$?
+[ $rc -eq 2 ] && grep -q 'tiers are the paper suite' refused.log || fail "--tier on another suite: exit $rc, $(cat refused.log)"
+echo "ok: --tier on another suite is refused with exit 2"
