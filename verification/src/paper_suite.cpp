@@ -377,8 +377,9 @@ fs::path write_sheet(const fs::path& dir, const CaseResult& r, const PaperFigure
   {
     io::CsvWriter marks(sheet / "marks.csv", {"axial_strain", "differential_stress", "paper"});
     for (std::size_t k = 0; k < strains.size(); ++k)
-      marks.row({1e-2 * strains[k], interpolate(curve.at("axial_strain"), curve.at("differential_stress"), 1e-2 * strains[k]),
-                 k < paper_marks ? 1.0 : 0.0});
+      if (1e-2 * strains[k] <= curve.at("axial_strain").back())  // a mark beyond the run's travel has no point
+        marks.row({1e-2 * strains[k], interpolate(curve.at("axial_strain"), curve.at("differential_stress"), 1e-2 * strains[k]),
+                   k < paper_marks ? 1.0 : 0.0});
   }
   const fs::path c = r.dir / "curve.csv", m = sheet / "marks.csv";
   io::write_figure(sheet / "curve.png",
