@@ -9,7 +9,9 @@
 #include "crushband/io/gnuplot.hpp"
 #include "crushband/io/hdf5.hpp"
 #include "crushband/scene/scene.hpp"
+#include "crushband/scene/point_case.hpp"
 #include "crushband/verification/band_angles.hpp"
+#include "crushband/verification/material_point_driver.hpp"
 #include "crushband/verification/paper.hpp"
 #include "crushband/verification/particle_order.hpp"
 #include "crushband/verification/scorecard.hpp"
@@ -134,8 +136,10 @@ using Results = std::map<std::string, CaseResult>;  // by tag
 struct Card {
   std::vector<ScoreRow> rows;
   std::string tier;
-  void add(std::string quantity, const PaperSource& source, ScoreValue paper, ScoreValue sph, ToleranceKind kind) {
-    rows.push_back(score({std::move(quantity), source, std::move(paper), std::move(sph), std::nullopt, kind, tier}));
+  void add(std::string quantity, const PaperSource& source, ScoreValue paper, ScoreValue sph, ToleranceKind kind,
+           const std::string& made_by = "") {
+    rows.push_back(score({std::move(quantity), source, std::move(paper), std::move(sph), std::nullopt, kind,
+                          made_by.empty() ? tier : made_by}));
   }
 };
 
@@ -233,6 +237,40 @@ void score_tuffeau(Card& card, const Results& runs, const PaperFigures& paper) {
            onset_pct(high), ToleranceKind::onset_strain);
   card.add("Tuffeau -4 MPa: band angle from the horizontal at its first snapshot [deg]", b4.source,
            b4.band_angle_initial_deg, first_band_angle(high), ToleranceKind::angle);
+}
+
+// The Tuffeau material point (cases/point/tuffeau_plane_strain.toml) along plane-strain compression
+// at σ_c: |β| of the minimum of det A/det Aᵉ at its first plastic step, its first damage growth
+// (the paper's "yielding": the particle crushes) and where d first reaches 0.5; NaN where the path
+// never gets there. Before the first plastic step the point is elastic and the ratio is 1 at every β.
+struct PointAngles {
+  double plastic = NAN, crushing = NAN, crushed = NAN;
+};
+PointAngles tuffeau_point_angles(const SuiteOptions& o, double confining) {
+  scene::PointCase c = scene::load_point_case(o.cases / "point" / "tuffeau_plane_strain.toml");
+  c.path.confining = confining;
+  PointAngles a;
+  const auto first = [](double& slot, bool reached, double beta) { if (reached && std::isnan(slot)) slot = beta; };
+  run_point_path(c, true, [&](const PointRecord& r) {
+    const double beta = std::abs(r.min_beta) * 180.0 / M_PI;
+    first(a.plastic, r.state.plastic, beta);
+    first(a.crushing, r.state.damage_growing, beta);
+    first(a.crushed, r.state.damage >= 0.5, beta);
+  });
+  return a;
+}
+
+void score_bifurcation(Card& card, const PaperFigures& paper, const SuiteOptions& o) {
+  const auto& b = paper.tuffeau_bifurcation;
+  const PointAngles low = tuffeau_point_angles(o, -2.5e6), high = tuffeau_point_angles(o, -4.0e6);
+  const std::string point = "Tuffeau material point, beta of min det A/det Ae ", any = "material point (every tier)";
+  card.add(point + "at -2.5 MPa before yield (first plastic step) [deg]", b.source, b.beta_2p5_before_yield_deg,
+           low.plastic, ToleranceKind::angle, any);
+  card.add(point + "at -2.5 MPa at yield (first damage growth) [deg]", b.source, b.beta_2p5_at_yield_deg, low.crushing,
+           ToleranceKind::angle, any);
+  card.add(point + "at -2.5 MPa later (d = 0.5) [deg]", b.source, b.beta_2p5_later_deg, low.crushed, ToleranceKind::angle, any);
+  card.add(point + "at -4 MPa before yield (first plastic step) [deg]", b.source, b.beta_4p0_before_yield_deg,
+           high.plastic, ToleranceKind::angle, any);
 }
 
 // ---- band growth, particle order, figure sheets ---------------------------------------------
@@ -424,6 +462,7 @@ SuiteReport paper_suite(const SuiteOptions& options) {
   score_bentheim(card, runs, paper, o);
   score_berea(card, runs, paper);
   score_tuffeau(card, runs, paper);
+  score_bifurcation(card, paper, o);
   SuiteReport r;
   write_scorecard_markdown(dir / "scorecard.md", card.rows);
   write_scorecard_csv(dir / "scorecard.csv", card.rows);
@@ -439,8 +478,8 @@ SuiteReport paper_suite(const SuiteOptions& options) {
     for (const auto& [tag, run] : runs) r.files.push_back(write_sheet(dir, run, paper));
   r.lines = scorecard_lines(card.rows);
   r.lines.push_back("FEM column empty: the FEM reference does not yet follow these scenes past the peak");
-  r.lines.push_back("not scored: the second Tuffeau band at -2.5 MPa (1.11 %: snapshots are 0.2 % apart), the material-point "
-                    "bifurcation angles, the heterogeneous runs (the paper gives no number; see their sheets)");
+  r.lines.push_back("not scored: the second Tuffeau band at -2.5 MPa (1.11 %: snapshots are 0.2 % apart), the heterogeneous "
+                    "runs (the paper gives no number; see their sheets)");
   r.lines.push_back("tier " + card.tier);
   return r;
 }
