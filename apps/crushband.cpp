@@ -102,13 +102,23 @@ void add_sph_run(CLI::App& app, SphRunCommand& c, CLI::App*& sub) {
   sub->add_option("--steps", c.steps, "stop after this many steps (a short check of a scene)")->check(in(at_least_one));
 }
 
+// The clamped plate's lines: it has no platen, no strain and no peak.
+void print_plate_run(const scene::Scene& s, const sph::RunSummary& r, const fs::path& out, bool figures) {
+  std::cout << (r.interrupted ? "interrupted" : r.reached_end ? "finished" : "stopped after --steps") << ": "
+            << s.name << ", " << r.domain_particles << " plate + " << r.particles - r.domain_particles
+            << " clamp particles, " << r.steps << " steps, " << r.wall_seconds << " s\n"
+            << "wrote " << out.string() << "/{curve.csv, particles.h5, particles.xdmf, checkpoint.h5"
+            << (figures ? ", tip_deflection.png with its .pdf and .gp" : "") << "}\n";
+}
+
 int run_sph_run(const SphRunCommand& c, const Build& build) {
   const bool resume = !c.a.resume.empty();
   const auto s = scene_of_run("run", c.a.scene, c.a.resume, c.a.overrides);
   const fs::path out = output_folder(c.a.resume, c.a.out, s, false);
   const bool figures = s.output.figures && !c.a.no_figures;
   const auto r = sph::run(s, {out, resume, c.steps, figures, build.version, c.a.overwrite, build.commit});
-  std::cout << (r.interrupted ? "interrupted" : r.reached_end ? "finished" : "stopped after --steps") << ": "
+  if (s.geometry.plate) print_plate_run(s, r, out, figures);
+  else std::cout << (r.interrupted ? "interrupted" : r.reached_end ? "finished" : "stopped after --steps") << ": "
             << s.name << ", " << r.domain_particles
             << " specimen + " << r.particles - r.domain_particles << " platen particles, " << r.steps
             << " steps to gamma_a = " << 100.0 * r.final_strain << " %, " << r.wall_seconds << " s\n"
@@ -140,6 +150,8 @@ void add_fem_run(CLI::App& app, FemRunCommand& c, CLI::App*& sub) {
 int run_fem_run(const FemRunCommand& c, const Build& build) {
   const bool resume = !c.a.resume.empty();
   const auto s = scene_of_run("fem", c.a.scene, c.a.resume, c.a.overrides);
+  if (s.geometry.plate)
+    throw scene::InputError(s.file.string() + ": the clamped plate is an SPH-only benchmark (run it with crushband run)");
   const fs::path out = output_folder(c.a.resume, c.a.out, s, true);
   const bool figures = s.output.figures && !c.a.no_figures;
   const auto r =

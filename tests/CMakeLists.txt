@@ -59,7 +59,7 @@ set_tests_properties(e2e.install PROPERTIES LABELS e2e TIMEOUT 120)
 
 crushband_test(sph_tests sph/kernel_test.cpp sph/neighbour_search_test.cpp sph/specimen_test.cpp sph/nonlocal_test.cpp
   sph/solver_test.cpp sph/patch_test.cpp sph/phases_test.cpp
-  sph/platen_boundary_test.cpp)
+  sph/platen_boundary_test.cpp sph/plate_test.cpp)
 target_compile_definitions(sph_tests PRIVATE CRUSHBAND_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(sph_tests PRIVATE sph Boost::headers)
 

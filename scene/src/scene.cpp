@@ -14,8 +14,21 @@ namespace crushband::scene {
 
 namespace {
 
+Plate read_plate(TableReader& t) {
+  Plate p;
+  p.length = t.number("length", Range::positive());
+  p.thickness = t.number("thickness", Range::open(0.0, p.length));
+  p.clamp_length = t.number("clamp_length", Range::open(0.0, p.length), 0.25 * p.length);
+  return p;
+}
+
 Geometry read_geometry(TableReader t) {
   Geometry g;
+  if (t.choice("kind", {"specimen", "clamped_plate"}, "specimen") == "clamped_plate") {
+    g.plate = read_plate(t);
+    t.finish();
+    return g;
+  }
   g.width = t.number("width", Range::positive());
   g.height = t.number("height", Range::positive());
   if (t.has("notch")) {
@@ -25,6 +38,15 @@ Geometry read_geometry(TableReader t) {
   }
   t.finish();
   return g;
+}
+
+// The clamped plate has no platen and no confinement: an initial tip speed and an end time.
+Loading read_plate_loading(TableReader t) {
+  Loading l;
+  l.tip_speed = t.number("tip_speed", Range::non_negative());
+  l.end_time = t.number("end_time", Range::positive());
+  t.finish();
+  return l;
 }
 
 Loading read_loading(TableReader t, double pc0) {
@@ -48,7 +70,7 @@ Heterogeneity read_heterogeneity(TableReader t) {
   return h;
 }
 
-SphSettings read_sph(TableReader t, const Loading& loading) {
+SphSettings read_sph(TableReader t, double run_extent) {
   SphSettings s;
   s.spacing = t.number("delta", Range::positive());
   s.kh = t.number("kh", Range::closed(1.0, 3.0), s.kh);
@@ -57,12 +79,13 @@ SphSettings read_sph(TableReader t, const Loading& loading) {
   s.boundary_layers = t.integer("boundary_layers", needed, 10, needed);
   s.speed_scale = t.number("speed_scale", {1.0, INFINITY, false, true}, s.speed_scale);
   s.density_scale = t.number("density_scale", {1.0, INFINITY, false, true}, s.density_scale);
-  s.output_interval = t.number("output_interval", {0.0, loading.final_strain, true, false}, loading.final_strain / 20.0);
+  s.output_interval = t.number("output_interval", {0.0, run_extent, true, false}, run_extent / 20.0);
   s.viscosity_alpha = t.number("viscosity_alpha", Range::non_negative(), s.viscosity_alpha);
   s.viscosity_beta = t.number("viscosity_beta", Range::non_negative(), s.viscosity_beta);
   s.kernel_correction = t.boolean("kernel_correction", false);
   s.dummy_velocity = t.enumeration<DummyVelocity>(
       "dummy_velocity", {{"platen", DummyVelocity::platen}, {"mirrored", DummyVelocity::mirrored}});
+  s.artificial_stress = t.number("artificial_stress", Range::closed(0.0, 1.0), s.artificial_stress);
   t.finish();
   return s;
 }
@@ -142,8 +165,23 @@ void check_size(TableReader& t, std::string_view key, double value, const Extent
                        with_unit(ram * 1e-9, "GB") + " (90 % of this machine's memory)");
 }
 
+// The clamped plate: the particles across its thickness, and all of them (plate and clamp).
+Extent plate_extent(const Plate& p, const SphSettings& sph) {
+  const double layers = double(sph.boundary_layers), rows = std::ceil(p.thickness / sph.spacing);
+  const double columns = std::ceil((p.length + p.clamp_length) / sph.spacing);
+  const double particles = columns * rows + std::ceil(p.clamp_length / sph.spacing) * 2.0 * layers +
+                           layers * (rows + 2.0 * layers);
+  return {p.thickness / sph.spacing, min_particles_across_plate, particles,
+          particles * 2.5e3 * (sph.kh / 1.5) * (sph.kh / 1.5), "particles", "particles"};
+}
+
 void check_sph_size(TableReader root, const Scene& s) {
   const SphSettings& sph = *s.sph;
+  if (s.geometry.plate) {
+    TableReader t = root.table("sph");
+    check_size(t, "delta", sph.spacing, plate_extent(*s.geometry.plate, sph));
+    return;
+  }
   const double across = std::min(s.geometry.width, s.geometry.height) / sph.spacing;
   const double columns = std::ceil(s.geometry.width / sph.spacing);
   const double particles = columns * (std::ceil(s.geometry.height / sph.spacing) + 2.0 * double(sph.boundary_layers));
@@ -165,6 +203,16 @@ void check_fem_size(TableReader root, const Scene& s) {
   TableReader t = root.table("fem");
   const double across = std::min(g.width, g.height) / f.element_size;
   check_size(t, "element_size", f.element_size, {across, min_elements_across, dofs, bytes, "elements", "dofs"});
+}
+
+// The clamped plate is Gray et al.'s elastic benchmark, for the SPH only.
+void check_plate_is_elastic_and_sph_only(TableReader& root, const Scene& s) {
+  const std::string elastic = "must be \"none\" for the clamped plate (an elastic benchmark)";
+  if (s.model.options.plasticity) root.table("plasticity").fail("model", "\"cam_clay\"", elastic);
+  if (s.model.options.damage)
+    root.table("damage").fail("model", "\"" + std::string(to_string(s.model.damage.model)) + "\"", elastic);
+  if (root.has("fem"))
+    throw InputError(s.file.string() + ": [fem]: the clamped plate is an SPH-only benchmark (run it with crushband run)");
 }
 
 }  // namespace
@@ -221,9 +269,11 @@ Scene load_scene(const std::filesystem::path& file, std::span<const std::string>
     if (!root.has(required)) throw InputError(file.string() + ": missing table [" + std::string(required) + "]");
   s.geometry = read_geometry(root.table("geometry"));
   s.model = read_material_model(root);
-  s.loading = read_loading(root.table("loading"), s.model.parameters.pc0);
+  s.loading = s.geometry.plate ? read_plate_loading(root.table("loading"))
+                               : read_loading(root.table("loading"), s.model.parameters.pc0);
+  if (s.geometry.plate) check_plate_is_elastic_and_sph_only(root, s);
   if (root.has("heterogeneity")) s.heterogeneity = read_heterogeneity(root.table("heterogeneity"));
-  if (root.has("sph")) s.sph = read_sph(root.table("sph"), s.loading);
+  if (root.has("sph")) s.sph = read_sph(root.table("sph"), run_extent(s));
   if (root.has("fem")) s.fem = read_fem(root.table("fem"), s.loading);
   if (root.has("output")) s.output = read_output(root.table("output"));
   if (!s.sph && !s.fem) throw InputError(file.string() + ": a scene needs a [sph] or a [fem] section (or both)");

@@ -23,11 +23,20 @@ namespace crushband::sph {
 
 namespace {
 
-const std::vector<std::string> curve_columns = {
+const std::vector<std::string> specimen_curve_columns = {
     "step", "time", "axial_strain", "axial_force", "axial_stress", "differential_stress", "von_mises_q",
     "bottom_force", "kinetic_energy", "external_work", "ekin_over_wext", "max_damage", "crushed_fraction"};
+// The clamped plate has no platen: its curve is the tip's deflection and the energies.
+const std::vector<std::string> plate_curve_columns = {"step",           "time",           "tip_deflection",
+                                                      "kinetic_energy", "elastic_energy", "viscous_work"};
+
+const std::vector<std::string>& curve_columns(const scene::Scene& s) {
+  return s.geometry.plate ? plate_curve_columns : specimen_curve_columns;
+}
 
 std::vector<double> curve_row(const Solver& s, const Measures& m) {
+  if (s.scene().geometry.plate)
+    return {double(s.step_count()), s.time(), m.tip_deflection, m.kinetic_energy, m.elastic_energy, m.viscous_work};
   return {double(s.step_count()), s.time(), m.axial_strain, m.axial_force, m.axial_stress, m.differential_stress,
           m.von_mises, m.bottom_force, m.kinetic_energy, m.external_work, m.quasi_static, m.max_damage,
           m.crushed_fraction};
@@ -147,7 +156,19 @@ void write_band_series(const std::filesystem::path& dir, const std::string& name
   io::write_maps(dir / "bands.png", figure);
 }
 
+// tip_deflection.png: the clamped plate's tip against time, and its energies on the right axis.
+void write_plate_figure(const std::filesystem::path& dir, const scene::Scene& scene) {
+  const std::filesystem::path curve = dir / "curve.csv";
+  io::write_figure(dir / "tip_deflection.png",
+                   {{io::plain_text(scene.name) + ": tip deflection and energies against time", "time t [s]",
+                     "tip deflection [mm]", "energy [J/m]",
+                     {{curve, "time", "tip_deflection", "tip deflection", 1.0, 1e3},
+                      {curve, "time", "kinetic_energy", "E_{kin}", 1.0, 1.0, true},
+                      {curve, "time", "elastic_energy", "W_{el}", 1.0, 1.0, true}}}});
+}
+
 void write_figures(const std::filesystem::path& dir, const scene::Scene& scene, double strain) {
+  if (scene.geometry.plate) return write_plate_figure(dir, scene);
   const std::string name = io::plain_text(scene.name);
   const std::filesystem::path curve = dir / "curve.csv";
   io::write_figure(dir / "force_strain.png",
@@ -230,15 +251,15 @@ void warn_if_gradient_form_amplifies_noise(const Solver& solver, const scene::Sc
 class RunOutputs {
  public:
   RunOutputs(const scene::Scene& scene, const RunOptions& o, const Solver& solver, RunSummary& summary)
-      : curve_(o.resume ? io::CsvWriter(o.out / "curve.csv", curve_columns, double(solver.step_count()))
-                        : io::CsvWriter(o.out / "curve.csv", curve_columns)),
+      : curve_(o.resume ? io::CsvWriter(o.out / "curve.csv", curve_columns(scene), double(solver.step_count()))
+                        : io::CsvWriter(o.out / "curve.csv", curve_columns(scene))),
         snapshots_(o.resume ? io::ParticleSnapshots(o.out / "particles.h5", solver.step_count())
                             : io::ParticleSnapshots(o.out / "particles.h5", scene.text, o.version)),
         fields_(std::size_t(solver.particles().x.cols())),
         checkpoint_(o.out / "checkpoint.h5"),
         last_row_(o.resume ? solver.step_count() : -1),
         last_snapshot_(last_row_) {
-    if (o.resume) summarise_kept_curve(o.out / "curve.csv", summary);
+    if (o.resume && !scene.geometry.plate) summarise_kept_curve(o.out / "curve.csv", summary);
   }
 
   // A curve row with the summary's peak and largest E_kin/W_ext; with `snapshot`, also the
@@ -286,8 +307,9 @@ void run_in_folder(const scene::Scene& scene, const RunOptions& o, RunSummary& s
 
   const scene::SphSettings& sph = *scene.sph;
   const long total = solver.step_count() + solver.steps_to_finish();
-  const long curve_every = std::max(1L, long(double(total) * sph.output_interval / scene.loading.final_strain / 20.0));
-  const long snapshot_every = std::max(1L, long(double(total) * sph.output_interval / scene.loading.final_strain));
+  const double between = sph.output_interval / scene::run_extent(scene);  // the run's fraction between snapshots
+  const long curve_every = std::max(1L, long(double(total) * between / 20.0));
+  const long snapshot_every = std::max(1L, long(double(total) * between));
   std::optional<io::InterruptGuard> interrupt(std::in_place);
   const long first_step = solver.step_count();
   ProgressLine progress(first_step, o.max_steps < 0 ? solver.steps_to_finish()

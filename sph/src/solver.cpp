@@ -10,6 +10,7 @@
 #include "crushband/material/damage.hpp"
 #include "crushband/material/energy.hpp"
 #include "crushband/scene/input.hpp"
+#include "crushband/sph/artificial_stress.hpp"
 #include "crushband/sph/nonlocal.hpp"
 
 namespace crushband::sph {
@@ -106,7 +107,7 @@ inline Eigen::Vector2d pair_acceleration(double mj, const Eigen::Matrix2d& Ai, c
 }  // namespace
 
 Solver::Solver(const scene::Scene& s)
-    : Solver(s, generate_specimen(s.geometry, sph_settings(s).spacing, sph_settings(s).boundary_layers)) {}
+    : Solver(s, generate_particles(s.geometry, sph_settings(s).spacing, sph_settings(s).boundary_layers)) {}
 
 Solver::Solver(const scene::Scene& s, Specimen specimen)
     : scene_(s),
@@ -147,10 +148,21 @@ Solver::Solver(const scene::Scene& s, Specimen specimen)
   for (auto* v : {&top_force_, &bottom_force_, &internal_power_, &viscous_power_, &plastic_dissipated_,
                   &damage_dissipated_, &confinement_plastic_})
     v->assign(std::size_t(domain), 0.0);
+  if (s.geometry.plate) {
+    for (int i = 0; i < domain; ++i)
+      p_.v(1, i) = first_bending_mode_velocity(p_.x(0, i), s.geometry.plate->length, s.loading.tip_speed);
+  }
+  if (sph.artificial_stress > 0.0) artificial_stress_.assign(std::size_t(n), Eigen::Matrix2d::Zero());
   cache_kernel();
 }
 
+bool Solver::finished() const {
+  if (scene_.geometry.plate) return time_ >= scene_.loading.end_time * (1.0 - 1e-12);
+  return axial_strain_ >= scene_.loading.final_strain * (1.0 - 1e-12);
+}
+
 long Solver::steps_to_finish() const {
+  if (scene_.geometry.plate) return std::max(0L, long(std::ceil((scene_.loading.end_time - time_) / dt_ - 1e-9)));
   if (platen_velocity_ == 0.0) return 0;
   const double remaining = (scene_.loading.final_strain - axial_strain_) * specimen_.height;
   return std::max(0L, long(std::ceil(remaining / (-platen_velocity_ * dt_))));
@@ -356,6 +368,28 @@ void Solver::momentum() {
     bottom_force_[i] = bottom;
     viscous_power_[i] = p_.mass[i] * p_.v.col(i).dot(a_viscous);
   }
+  if (scene_.sph->artificial_stress > 0.0) add_artificial_stress();
+}
+
+// The artificial stress pairs added to a_i and to the platens' forces, in a pass of their own so
+// that momentum() costs nothing more without them (sph.artificial_stress = 0, the default).
+void Solver::add_artificial_stress() {
+  const int domain = int(p_.domain), n = int(p_.x.cols());
+  const double epsilon = scene_.sph->artificial_stress, w_spacing = kernel_.value(specimen_.spacing);
+#pragma omp parallel for schedule(static)
+  for (int k = 0; k < n; ++k) artificial_stress_[k] = artificial_stress(excess_[k], epsilon);
+#pragma omp parallel for schedule(static)
+  for (int i = 0; i < domain; ++i) {
+    Eigen::Vector2d a = Eigen::Vector2d::Zero();
+    neighbours_.for_each_pair(i, [&](int j, double wij, const auto& g) {
+      const Eigen::Vector2d f =
+          artificial_stress_pair(p_.mass[j], artificial_stress_[i], artificial_stress_[j], wij / w_spacing, g);
+      a += f;
+      if (p_.kind[j] == ParticleKind::top_platen) top_force_[i] += p_.mass[i] * f.y();
+      if (p_.kind[j] == ParticleKind::bottom_platen) bottom_force_[i] += p_.mass[i] * f.y();
+    });
+    p_.a.col(i) += a;
+  }
 }
 
 // Symplectic Euler (docs/model.md §3): v, then x, then ρ, of the specimen.
@@ -375,14 +409,14 @@ void Solver::move_platens() {
 }
 
 // The first specimen particle with a non-finite velocity, position or density, or outside the
-// domain (the specimen's width beyond each side, half its height beyond each platen), stops the run.
+// specimen's region (a specimen's width beyond each side and half its height beyond each platen; the
+// plate's length all round), stops the run.
 void Solver::check_stability() const {
-  const double height = specimen_.height;
   for (int i = 0; i < int(p_.domain); ++i) {
     const Eigen::Vector2d x = p_.x.col(i);
     if (!p_.v.col(i).allFinite() || !x.allFinite() || !std::isfinite(p_.rho[i]))
       throw Instability(where(step_, i, x) + "non-finite velocity, position or density");
-    if (std::abs(x.x()) > specimen_.width || x.y() < -0.5 * height || x.y() > 1.5 * height)
+    if (!specimen_.region.contains(x))
       throw Instability(where(step_, i, x) + "left the domain");
   }
 }
@@ -426,6 +460,7 @@ Measures Solver::measures() const {
     crushed += p_.state[i].damage >= 0.5;
   }
   m.crushed_fraction = domain ? double(crushed) / domain : 0.0;
+  for (const int i : specimen_.tip) m.tip_deflection += p_.x(1, i) / double(specimen_.tip.size());
   m.axial_strain = axial_strain_;
   m.axial_force = top + sigma_c * width;
   m.bottom_force = -bottom + sigma_c * width;

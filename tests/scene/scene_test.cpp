@@ -155,3 +155,55 @@ TEST(Scene, AnOverrideWithALineBreakIsRefused) {
     EXPECT_NE(std::string(e.what()).find("may not contain a line break"), std::string::npos) << e.what();
   }
 }
+
+namespace {
+const std::string plate =
+    "[geometry]\nkind = \"clamped_plate\"\nlength = 0.2\nthickness = 0.02\n"
+    "[material]\npreset = \"bentheim\"\nE = 2e6\nnu = 0.3975\nrho0 = 1000.0\n"
+    "[damage]\nmodel = \"none\"\n[plasticity]\nmodel = \"none\"\n[loading]\ntip_speed = 0.5\nend_time = 0.3\n"
+    "[sph]\ndelta = 2e-3\n";
+
+// The plate scene with `line` put first in its [table] (a later value of a key replaces the first).
+std::string plate_with(const std::string& table, const std::string& line) {
+  std::string text = plate;
+  const std::string header = "[" + table + "]\n";
+  const std::string key = line.substr(0, line.find(' '));
+  const std::size_t at = text.find(header) + header.size();
+  const std::size_t old = text.find("\n" + key + " ", at - 1);
+  if (old != std::string::npos && text.find('[', at) > old) text.erase(old + 1, text.find('\n', old + 1) - old);
+  return text.insert(at, line + "\n");
+}
+}  // namespace
+
+TEST(Scene, ClampedPlateReadsItsKeys) {
+  const Scene s = load_scene(fs::path(CRUSHBAND_SOURCE_DIR) / "cases" / "oscillating_plate.toml");
+  ASSERT_TRUE(s.geometry.plate);
+  EXPECT_DOUBLE_EQ(s.geometry.plate->clamp_length, 0.05);
+  EXPECT_DOUBLE_EQ(s.loading.end_time, 1.0);
+  EXPECT_DOUBLE_EQ(s.sph->artificial_stress, 0.3);
+  EXPECT_FALSE(s.model.options.plasticity || s.model.options.damage);
+  const Scene d = load_scene(write(plate));
+  EXPECT_DOUBLE_EQ(d.geometry.plate->clamp_length, 0.05);  // L/4 by default
+  EXPECT_DOUBLE_EQ(d.sph->output_interval, 0.3 / 20.0);    // in seconds for the plate
+  EXPECT_EQ(d.sph->artificial_stress, 0.0);                // off by default
+}
+
+TEST(Scene, BadClampedPlatesAreRejectedWithTheKeyAndRange) {
+  auto has = [](const std::string& m, const std::string& part) {
+    EXPECT_NE(m.find(part), std::string::npos) << "'" << part << "' not in: " << m;
+  };
+  has(error_of(plate_with("geometry", "kind = \"plate\"")), "geometry.kind");
+  has(error_of(plate_with("geometry", "thickness = 0.3")), "geometry.thickness' = 0.3: must be in (0, 0.2)");
+  has(error_of(plate_with("geometry", "clamp_length = 0.0")), "geometry.clamp_length");
+  has(error_of(plate_with("geometry", "width = 0.01")), "unknown key 'geometry.width'");
+  has(error_of(plate_with("loading", "tip_speed = -1.0")), "loading.tip_speed");
+  has(error_of(plate_with("loading", "end_time = 0.0")), "loading.end_time' = 0: must be in (0, inf)");
+  has(error_of(plate_with("loading", "confining = -1e6")), "unknown key 'loading.confining'");
+  has(error_of(plate_with("sph", "artificial_stress = 1.5")), "sph.artificial_stress' = 1.5: must be in [0, 1]");
+  has(error_of(base + "[sph]\ndelta = 1e-3\nartificial_stress = -0.1\n"), "sph.artificial_stress");
+  has(error_of(plate_with("sph", "output_interval = 0.5")), "sph.output_interval");
+  has(error_of(plate_with("sph", "delta = 6e-3")), "sph.delta");  // 3.3 particles across the thickness
+  has(error_of(plate_with("plasticity", "model = \"cam_clay\"")), "plasticity.model");
+  has(error_of(plate_with("damage", "model = \"integral\"")), "damage.model");
+  has(error_of(plate + "[fem]\nelement_size = 1e-3\n"), "SPH-only");
+}

@@ -17,9 +17,17 @@ struct Notch {
   double depth = 0.0;   // from the lateral surface to the tip [m]
 };
 
+// The oscillating plate of Gray, Monaghan & Swift (2001): a cantilever of `length` beyond its
+// clamp and `thickness`, whose first `clamp_length` is held between clamp particles (an SPH-only
+// benchmark, [geometry] kind = "clamped_plate").
+struct Plate {
+  double length = 0.0, thickness = 0.0, clamp_length = 0.0;  // [m]
+};
+
 struct Geometry {
-  double width = 0.0, height = 0.0;  // [m]
+  double width = 0.0, height = 0.0;  // [m], the specimen's
   std::optional<Notch> notch;        // one V-notch on each side at mid-height
+  std::optional<Plate> plate;        // set for kind = "clamped_plate" (then no specimen)
 };
 
 enum class PlatenContact { bonded, frictionless };
@@ -29,6 +37,10 @@ struct Loading {
   double platen_speed = 0.0;  // [m/s], the laboratory speed before any time scaling
   double final_strain = 0.0;  // γ_a at the end, > 0 (shortening)
   PlatenContact contact = PlatenContact::bonded;
+  // The clamped plate instead has no platen: it starts in its first bending mode with this speed
+  // at the tip, and the run ends at end_time.
+  double tip_speed = 0.0;  // [m/s]
+  double end_time = 0.0;   // [s]
 };
 
 struct Heterogeneity {
@@ -47,10 +59,11 @@ struct SphSettings {
   long boundary_layers = 0;    // dummy layers per platen, ≥ ⌈2 k_h⌉
   double speed_scale = 1.0;    // platen speed multiplier (time scaling)
   double density_scale = 1.0;  // mass/density multiplier (time scaling)
-  double output_interval = 0.0;  // γ_a between snapshots
+  double output_interval = 0.0;  // γ_a between snapshots (the clamped plate: seconds)
   double viscosity_alpha = 0.2, viscosity_beta = 0.4;  // Monaghan α_π, β_π
   bool kernel_correction = false;  // gradient correction at free surfaces (docs/model.md §3)
   DummyVelocity dummy_velocity = DummyVelocity::platen;
+  double artificial_stress = 0.0;  // ε of Monaghan's (2000) artificial stress; 0: off (docs/model.md §3)
 };
 
 enum class PathControl { displacement, dissipation, neck };
@@ -93,12 +106,16 @@ struct Scene {
 // narrower side of the specimen, particles or dofs in all, and the estimated memory.
 inline constexpr double min_particles_across = 10.0;
 inline constexpr double min_elements_across = 4.0;
+inline constexpr double min_particles_across_plate = 4.0;  // across the clamped plate's thickness
 inline constexpr double max_discretisation_size = 2e7;
 inline constexpr double max_memory_fraction = 0.9;
 
 // The scene of a file, with `overrides` ("table.key=value", TOML values) applied over it before
 // validation; the stored text is then the resulting document, so every output records them.
 Scene load_scene(const std::filesystem::path& file, std::span<const std::string> overrides = {});
+
+// What [sph] output_interval divides into the run: final_strain, or the clamped plate's end_time.
+inline double run_extent(const Scene& s) { return s.geometry.plate ? s.loading.end_time : s.loading.final_strain; }
 
 // Inside the V-notch whose opening spans the notch height at the lateral surface, centred at
 // `mid`, with its tip `depth` inside; `inward` is the distance from the nearest lateral surface.

@@ -1,7 +1,8 @@
 #pragma once
-// The SPH solver of the plane-strain biaxial test (docs/model.md §3–4): one class whose step() runs
-// the phases of docs/model.md §3 in order. Particle data are kept as one array per quantity, domain
-// particles first, then the dummy platen particles. Per metre of out-of-plane thickness.
+// The SPH solver of the plane-strain biaxial test (docs/model.md §3–4), and of the clamped plate
+// benchmark: one class whose step() runs the phases of docs/model.md §3 in order. Particle data are
+// kept as one array per quantity, domain particles first, then the dummy platen (or clamp)
+// particles. Per metre of out-of-plane thickness.
 #include <Eigen/Core>
 #include <array>
 #include <chrono>
@@ -66,6 +67,7 @@ struct Measures {
   double quasi_static = 0.0;         // E_kin / W_ext (0 before any work)
   double max_damage = 0.0;
   double crushed_fraction = 0.0;     // of the specimen's particles, with d ≥ 0.5
+  double tip_deflection = 0.0;       // the clamped plate: mean y of its free end column (0: a specimen)
 };
 
 class Solver {
@@ -74,7 +76,7 @@ class Solver {
   Solver(const scene::Scene& scene, Specimen specimen);
 
   void step();
-  bool finished() const { return axial_strain_ >= scene_.loading.final_strain * (1.0 - 1e-12); }
+  bool finished() const;  // the platen at final_strain, or the clamped plate at its end_time
   // Keeps the top platen where it is (a relaxation, or a specimen between fixed plates).
   void hold_platens() { platen_velocity_ = 0.0; }
 
@@ -122,6 +124,7 @@ class Solver {
   void nonlocal_average();
   void update_material();
   void momentum();
+  void add_artificial_stress();
   void integrate();
   void move_platens();
   void check_stability() const;
@@ -151,6 +154,7 @@ class Solver {
   std::vector<material::Tensor2> strain_new_;
   std::vector<double> volume_;
   std::vector<Eigen::Matrix2d> excess_;  // (σ − σ_c·1)/ρ², in-plane, every particle
+  std::vector<Eigen::Matrix2d> artificial_stress_;  // R of every particle, with sph.artificial_stress > 0
   std::vector<double> top_force_, bottom_force_, internal_power_, viscous_power_;
   std::vector<double> plastic_dissipated_, damage_dissipated_, confinement_plastic_;  // of this step
   std::array<double, std::size_t(Phase::count)> phase_seconds_{};
