@@ -118,14 +118,16 @@ int run_sph_run(const SphRunCommand& c, const Build& build) {
   const bool figures = s.output.figures && !c.a.no_figures;
   const auto r = sph::run(s, {out, resume, c.steps, figures, build.version, c.a.overwrite, build.commit});
   if (s.geometry.plate) print_plate_run(s, r, out, figures);
-  else std::cout << (r.interrupted ? "interrupted" : r.reached_end ? "finished" : "stopped after --steps") << ": "
-            << s.name << ", " << r.domain_particles
-            << " specimen + " << r.particles - r.domain_particles << " platen particles, " << r.steps
-            << " steps to gamma_a = " << 100.0 * r.final_strain << " %, " << r.wall_seconds << " s\n"
-            << "peak q_d = " << r.peak_differential_stress * 1e-6 << " MPa at gamma_a = " << 100.0 * r.strain_at_peak
-            << " %; largest Ekin/Wext at an output " << r.max_quasi_static << "\n"
-            << "wrote " << out.string() << "/{curve.csv, particles.h5, particles.xdmf, checkpoint.h5"
-            << (figures ? ", force_strain.png, final_state.png, bands.png, each with its .pdf and .gp" : "") << "}\n";
+  else
+    std::cout << (r.interrupted ? "interrupted" : r.reached_end ? "finished" : "stopped after --steps") << ": "
+              << s.name << ", " << r.domain_particles
+              << " specimen + " << r.particles - r.domain_particles << " platen particles, " << r.steps
+              << " steps to gamma_a = " << 100.0 * r.final_strain << " %, " << r.wall_seconds << " s\n"
+              << "peak q_d = " << r.peak_differential_stress * 1e-6 << " MPa at gamma_a = "
+              << 100.0 * r.strain_at_peak << " %; largest Ekin/Wext at an output " << r.max_quasi_static << "\n"
+              << "wrote " << out.string() << "/{curve.csv, particles.h5, particles.xdmf, checkpoint.h5"
+              << (figures ? ", force_strain.png, final_state.png, bands.png, each with its .pdf and .gp" : "")
+              << "}\n";
   if (r.interrupted) {
     std::cout << "continue with: crushband run --resume " << out.string() << "\n";
     return io::exit_code_of_signal(r.stop_signal);

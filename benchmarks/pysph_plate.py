@@ -2,7 +2,7 @@
 crushband's particles: positions, kinds (plate = domain, wall = clamp) and initial velocities from
 the first snapshot of a crushband run of the same scene, Wendland C2 (PySPH's WendlandQuintic is the
 2D Wendland C2), h, dt and the end time given on the command line. Prints one JSON line: the wall
-time of the solve (compilation excluded), the steps, the particles and the tip deflection series.
+and CPU time of the solve (compilation excluded), the steps, the particles and the tip deflection series.
 
 usage: pysph_plate.py PARTICLES_H5 OUTDIR h dt end_time E nu rho0 artificial_stress alpha beta
 """
@@ -62,8 +62,8 @@ if __name__ == "__main__":
     app = Plate()
     app.setup(["-q", "--disable-output", "-d", sys.argv[2], "--tf", sys.argv[5],
                "--timestep", sys.argv[4]])
-    start = time.time()
+    start, cpu = time.time(), time.process_time()
     app.solver.solve(False)
-    wall = time.time() - start
-    print(json.dumps({"wall_seconds": wall, "steps": int(app.solver.count), "particles": app.particles_total,
+    wall, cpu = time.time() - start, time.process_time() - cpu
+    print(json.dumps({"wall_seconds": wall, "cpu_seconds": cpu, "steps": int(app.solver.count), "particles": app.particles_total,
                       "time": [t for t, _ in app.series], "tip_deflection": [y for _, y in app.series]}))

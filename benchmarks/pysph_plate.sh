@@ -4,7 +4,7 @@
 # runs on the same particles (plate and clamp, read from crushband's first snapshot), with the
 # same kernel (Wendland C2), h, time step and end time, one after the other, on one thread each.
 # Prints each code's particle-steps per second (all particles, plate and clamp/wall, per step),
-# wall time, and period error against thin-plate theory, and the ratio.
+# wall and CPU time, and period error against thin-plate theory, and the ratios.
 #
 # usage (from the repository root, after a Release build):
 #   benchmarks/pysph_plate.sh [END_TIME_S]        # default: the scene's end_time (1 s)
@@ -19,11 +19,14 @@ if ! /usr/bin/python3 -c "import pysph, h5py" 2>/dev/null; then
 fi
 [ -x "$crushband" ] || { echo "pysph_plate.sh: no $crushband; build first (cmake --build build/release --target crushband)" >&2; exit 1; }
 out=${OUT:-$(mktemp -d /tmp/pysph_plate.XXXXXX)}
+mkdir -p "$out"
 set_end=()
 [ $# -ge 1 ] && set_end=(--set "loading.end_time=$1")
 
-OMP_NUM_THREADS=1 "$crushband" run "$scene" --out "$out/crushband" --overwrite --no-figures "${set_end[@]}" \
-  > "$out/crushband.log" 2>&1
+# CPU seconds (user + system) beside the wall time: on a loaded machine the wall time measures the load.
+TIMEFORMAT='%U %S'
+{ time OMP_NUM_THREADS=1 "$crushband" run "$scene" --out "$out/crushband" --overwrite --no-figures "${set_end[@]}" \
+  > "$out/crushband.log" 2>&1; } 2> "$out/crushband.cpu"
 read -r h dt tf E nu rho eps alpha beta < <(/usr/bin/python3 - "$out/crushband" <<'PY'
 import csv, sys, tomllib
 run = sys.argv[1]
@@ -37,5 +40,5 @@ PY
 )
 (cd "$out" && OMP_NUM_THREADS=1 /usr/bin/python3 "$here/pysph_plate.py" "$out/crushband/particles.h5" "$out/pysph" \
   "$h" "$dt" "$tf" "$E" "$nu" "$rho" "$eps" "$alpha" "$beta" > "$out/pysph.json" 2> "$out/pysph.log")
-/usr/bin/python3 "$here/plate_table.py" "$out/crushband" "$out/pysph.json"
+/usr/bin/python3 "$here/plate_table.py" "$out/crushband" "$out/crushband.cpu" "$out/pysph.json"
 echo "(outputs in $out)"

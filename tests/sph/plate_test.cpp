@@ -48,8 +48,9 @@ TEST(ArtificialStress, ActsOnTheTensilePrincipalStressesOnly) {
             0.0);
 }
 
-// Over about one period at Δ = H/5: the tip crosses zero again at half the period (it starts
-// there, moving up), within 3 % of thin-plate theory (the bound).
+// At Δ = H/5: the tip crosses zero again at half the period (it starts there, moving up), within
+// 3 % of thin-plate theory (the bound; measured 0.4 %). Finer lattices with an even number
+// of rows are much softer (26 % long at H/10, docs/model.md §3): this pins the coarse case only.
 TEST(ClampedPlate, PeriodMatchesThinPlateTheory) {
   const scene::Scene scene = coarse_plate();
   sph::Solver solver(scene);
