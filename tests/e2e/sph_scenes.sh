@@ -7,9 +7,12 @@
 set -euo pipefail
 exe=$1 cases=$2 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
-header="step,time,axial_strain,axial_force,axial_stress,differential_stress,von_mises_q,bottom_force,kinetic_energy,external_work,ekin_over_wext,max_damage,crushed_fraction"
+specimen_header="step,time,axial_strain,axial_force,axial_stress,differential_stress,von_mises_q,bottom_force,kinetic_energy,external_work,ekin_over_wext,max_damage,crushed_fraction"
+plate_header="step,time,tip_deflection,kinetic_energy,elastic_energy,viscous_work"
 for f in "$cases"/*.toml; do
   name=$(basename "$f" .toml)
+  header=$specimen_header
+  [ "$name" = oscillating_plate ] && header=$plate_header
   figures=--no-figures
   [ "$name" = bentheim_notched ] && figures=
   # From $out with a relative --out, so that the figure scripts' paths are tested for that case.
