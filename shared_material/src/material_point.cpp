@@ -17,6 +17,20 @@ State initial_state(const Parameters& p, double confining, double pc0) {
   return s;
 }
 
+namespace {
+// Cᵉ(K0, μ0), built once per thread for the parameters in use (every point of a run shares them).
+const Tangent& intact_elasticity(double bulk, double shear) {
+  thread_local double cached_bulk = 0.0, cached_shear = 0.0;
+  thread_local Tangent cached = Tangent::Zero();
+  if (bulk != cached_bulk || shear != cached_shear) {
+    cached = isotropic_elasticity(bulk, shear);
+    cached_bulk = bulk;
+    cached_shear = shear;
+  }
+  return cached;
+}
+}  // namespace
+
 Update update(const Parameters& p, const ModelOptions& o, const State& n, const Tensor2& strain_new,
               double nonlocal_equivalent_strain, bool with_tangent) {
   Update out;
@@ -29,7 +43,7 @@ Update update(const Parameters& p, const ModelOptions& o, const State& n, const 
   s.strain = strain_new;
   const Tensor2 dstrain = strain_new - n.strain;
   const double K0 = bulk_modulus(p), mu0 = shear_modulus(p);
-  const Tangent ce0 = isotropic_elasticity(K0, mu0);
+  const Tangent& ce0 = intact_elasticity(K0, mu0);
 
   // Trial stress at damage d: secant σ = f Cᵉ:εᵉ_tr (Eq. 12) or incremental σ_n + f Cᵉ:Δε.
   const Tensor2 elastic_trial = n.elastic_strain + dstrain;
@@ -55,14 +69,15 @@ Update update(const Parameters& p, const ModelOptions& o, const State& n, const 
   const double f = stiffness_factor(p, o.degradation, s.damage);
   const double K = f * K0, mu = f * mu0;
   const Tensor2 sigma_tr = trial_stress(f);
-  const double g_n = degradation(p, o.degradation, n.damage);
-  const double g_new = degradation(p, o.degradation, s.damage);
-  const double pc_star = o.damage ? preconsolidation_pressure(p, n.pc, 0.0, g_n, g_new) : n.pc;
+  // Without damage growth g(d) is unchanged and p_c* = p_c,n exactly.
+  const double pc_star = grows ? preconsolidation_pressure(p, n.pc, 0.0, degradation(p, o.degradation, n.damage),
+                                                           degradation(p, o.degradation, s.damage))
+                               : n.pc;
 
-  // ∂σ_tr/∂d at fixed strain, and ∂p_c*/∂d.
-  const double df = stiffness_factor_slope(p, o.degradation, s.damage);
-  const Mandel dtrial_dd = df * (ce0 * strain_for_stress);
-  const double dpc_dd = pc_star * degradation_slope(p, o.degradation, s.damage) / p.lambda_d;
+  // ∂σ_tr/∂d at fixed strain, and ∂p_c*/∂d (for the tangents only).
+  const double df = with_tangent ? stiffness_factor_slope(p, o.degradation, s.damage) : 0.0;
+  const Mandel dtrial_dd = with_tangent ? Mandel(df * (ce0 * strain_for_stress)) : Mandel::Zero();
+  const double dpc_dd = with_tangent ? pc_star * degradation_slope(p, o.degradation, s.damage) / p.lambda_d : 0.0;
 
   const bool plastic = o.plasticity && yield_function(p, sigma_tr, pc_star) > 0.0;
   s.plastic = plastic;

@@ -332,6 +332,14 @@ io::RunRecord record_of(io::RunRecord r, const RunSummary& s) {
   return r;
 }
 
+// The resident set of this process [bytes] (Linux: /proc/self/statm's second field), 0 where unknown.
+double resident_bytes() {
+  std::ifstream statm("/proc/self/statm");
+  double size = 0.0, resident = 0.0;
+  if (!(statm >> size >> resident)) return 0.0;
+  return resident * double(sysconf(_SC_PAGESIZE));
+}
+
 }  // namespace
 
 RunSummary run(const scene::Scene& scene, const RunOptions& o) {
@@ -360,13 +368,16 @@ RunSummary run(const scene::Scene& scene, const RunOptions& o) {
 
 BenchResult bench(const scene::Scene& scene, long steps, int threads) {
   omp_set_num_threads(threads);
+  const double resident_before = resident_bytes();
   Solver solver(scene);
   for (int i = 0; i < 20; ++i) solver.step();
+  const long particles = long(solver.particles().x.cols());
+  const double bytes_per_particle = (resident_bytes() - resident_before) / double(particles);
   solver.reset_phase_times();
   const auto start = std::chrono::steady_clock::now();
   for (long i = 0; i < steps; ++i) solver.step();
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  return {double(steps) * double(solver.particles().x.cols()) / seconds, solver.phase_times()};
+  return {double(steps) * double(particles) / seconds, solver.phase_times(), particles, bytes_per_particle};
 }
 
 }  // namespace crushband::sph

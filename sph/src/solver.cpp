@@ -83,15 +83,13 @@ struct Viscosity {
 };
 
 // Monaghan's Π_ij = (−α_π c_s μ + β_π μ²)/ρ̄_ij, μ = h v_ij·x_ij/(|x_ij|² + 0.01h²), only between
-// approaching particles (v_ij·x_ij < 0), so it can only remove kinetic energy.
+// approaching particles (v_ij·x_ij < 0), so it can only remove kinetic energy. Without a branch
+// (half the pairs approach, unpredictably): a receding pair has μ = 0, so Π_ij = 0.
 inline double artificial_viscosity(const Viscosity& m, const Eigen::Vector2d& vij, const Eigen::Vector2d& xij,
                                    double rho_i, double rho_j) {
-  const double approach = vij.dot(xij);
-  if (approach < 0.0) {
-    const double mu = m.h * approach / (xij.squaredNorm() + 0.01 * m.h * m.h);
-    return (-m.alpha * m.c * mu + m.beta * mu * mu) / (0.5 * (rho_i + rho_j));
-  }
-  return 0.0;
+  const double approach = std::min(vij.dot(xij), 0.0);
+  const double mu = m.h * approach / (xij.squaredNorm() + 0.01 * m.h * m.h);
+  return (-m.alpha * m.c * mu + m.beta * mu * mu) / (0.5 * (rho_i + rho_j));
 }
 
 // Eq. 30 with Eq. 41, one pair of a_i: m_j [(σ_i − σ_c1)/ρ_i² + (σ_j − σ_c1)/ρ_j² − Π_ij·1]·∇_iW_ij,

@@ -39,6 +39,10 @@ RunSummary run(const scene::Scene& scene, const RunOptions& options);
 struct BenchResult {
   double particle_steps_per_second = 0.0;  // domain and dummy particles counted
   std::vector<PhaseTime> phases;           // wall time by phase over the timed steps
+  long particles = 0;                      // domain and dummy
+  // Growth of the resident set (Linux /proc/self/statm) from before the solver's construction to
+  // after its warm-up, per particle: what the solver's arrays occupy once touched (0 elsewhere).
+  double bytes_per_particle = 0.0;
 };
 
 // The scene's solver on `threads` threads, timed over `steps` steps after a warm-up.
