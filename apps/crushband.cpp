@@ -200,7 +200,8 @@ int run_bench(const BenchCommand& c) {
   std::cout << s.name << ": particle-steps/s: 1 thread " << one.particle_steps_per_second << ", 2 threads "
             << two.particle_steps_per_second << " (" << two.particle_steps_per_second / 2.0 << " per core; speed-up "
             << two.particle_steps_per_second / one.particle_steps_per_second << ")\n"
-            << one.particles << " particles, " << one.bytes_per_particle << " bytes of resident memory per particle\n";
+            << "1 thread over CPU time " << one.cpu_particle_steps_per_second << " particle-steps/s; " << one.particles
+            << " particles, " << one.bytes_per_particle << " bytes of resident memory per particle\n";
   print_phase_table(one, two, c.steps);
   return 0;
 }

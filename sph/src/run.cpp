@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <fstream>
 #include <iostream>
 #include <optional>
@@ -375,9 +376,12 @@ BenchResult bench(const scene::Scene& scene, long steps, int threads) {
   const double bytes_per_particle = (resident_bytes() - resident_before) / double(particles);
   solver.reset_phase_times();
   const auto start = std::chrono::steady_clock::now();
+  const std::clock_t cpu_start = std::clock();
   for (long i = 0; i < steps; ++i) solver.step();
+  const double cpu_seconds = double(std::clock() - cpu_start) / CLOCKS_PER_SEC;
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  return {double(steps) * double(particles) / seconds, solver.phase_times(), particles, bytes_per_particle};
+  const double particle_steps = double(steps) * double(particles);
+  return {particle_steps / seconds, particle_steps / cpu_seconds, solver.phase_times(), particles, bytes_per_particle};
 }
 
 }  // namespace crushband::sph

@@ -38,6 +38,9 @@ RunSummary run(const scene::Scene& scene, const RunOptions& options);
 
 struct BenchResult {
   double particle_steps_per_second = 0.0;  // domain and dummy particles counted
+  // The same over the process's CPU time (std::clock): on a shared machine, free of the time the
+  // process waited; with threads it counts every thread, their waits at barriers included.
+  double cpu_particle_steps_per_second = 0.0;
   std::vector<PhaseTime> phases;           // wall time by phase over the timed steps
   long particles = 0;                      // domain and dummy
   // Growth of the resident set (Linux /proc/self/statm) from before the solver's construction to
