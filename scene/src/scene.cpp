@@ -63,6 +63,8 @@ SphSettings read_sph(TableReader t, const Loading& loading) {
   s.kernel_correction = t.boolean("kernel_correction", false);
   s.dummy_velocity = t.enumeration<DummyVelocity>(
       "dummy_velocity", {{"platen", DummyVelocity::platen}, {"mirrored", DummyVelocity::mirrored}});
+  s.plastic_driver = t.enumeration<PlasticDriver>(
+      "plastic_driver", {{"implicit", PlasticDriver::implicit}, {"lagged", PlasticDriver::lagged}});
   t.finish();
   return s;
 }

@@ -63,4 +63,16 @@ DrivingStrain equivalent_strain_after_update(const Parameters& p, const ModelOpt
   return out;
 }
 
+Tensor2 predicted_plastic_strain(const Parameters& p, const ModelOptions& o, const State& state_n,
+                                 const Tensor2& strain_new) {
+  // ε̄ = κ_n cannot raise κ (Eq. 4), so the update keeps d_n.
+  return update(p, o, state_n, strain_new, state_n.kappa, false).state.plastic_strain;
+}
+
+double predicted_equivalent_strain(const Parameters& p, const ModelOptions& o, const State& state_n,
+                                   const Tensor2& strain_new) {
+  if (o.driver != DamageDriver::plastic) return local_equivalent_strain(p, o, state_n, strain_new);
+  return equivalent_strain(p, predicted_plastic_strain(p, o, state_n, strain_new));
+}
+
 }  // namespace crushband::material

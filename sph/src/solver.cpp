@@ -137,6 +137,8 @@ Solver::Solver(const scene::Scene& s, Specimen specimen)
     p_.state.push_back(material::initial_state(parameters_, sigma_c, pc0));
   wave_speed_ = std::sqrt(parameters_.E / rho);
   dt_ = sph.courant * kernel_.h() / wave_speed_;
+  implicit_driver_ = options_.damage && options_.driver == material::DamageDriver::plastic &&
+                     sph.plastic_driver == scene::PlasticDriver::implicit;
   platen_velocity_ = -s.loading.platen_speed * sph.speed_scale;
   gradient_length2_ = scene::gradient_length_squared(s.model.damage, specimen_.spacing, kernel_.h());
   skin_ = 0.25 * kernel_.h();
@@ -157,10 +159,10 @@ long Solver::steps_to_finish() const {
 }
 
 // The timers' names, in the order of Solver::Phase.
-constexpr std::array<const char*, 12> phase_names = {
-    "neighbour list", "kernel cache",    "dummy particles", "velocity gradient", "strain increment",
-    "nonlocal average", "material update", "momentum",       "integration",       "platens",
-    "stability check",  "energies and clock"};
+constexpr std::array<const char*, 13> phase_names = {
+    "neighbour list",   "kernel cache",     "dummy particles", "velocity gradient", "strain increment",
+    "plastic predictor", "nonlocal average", "material update", "momentum",          "integration",
+    "platens",          "stability check",  "energies and clock"};
 
 template <class Work>
 void Solver::timed(Phase phase, Work work) {
@@ -179,6 +181,7 @@ void Solver::step() {
   timed(Phase::dummy_particles, &Solver::extrapolate_to_dummies);
   timed(Phase::velocity_gradient, &Solver::velocity_gradient_and_continuity);
   timed(Phase::strain_increment, &Solver::increment_strain);
+  timed(Phase::plastic_predictor, &Solver::predict_equivalent_strain);
   timed(Phase::nonlocal_average, &Solver::nonlocal_average);
   timed(Phase::material_update, &Solver::update_material);
   timed(Phase::momentum, &Solver::momentum);
@@ -258,7 +261,8 @@ void Solver::velocity_gradient_and_continuity() {
 }
 
 // The stored strains and the stress rotated objectively, the strain of the step's end sym(L)Δt
-// beyond them, and with damage the local ε_eq it gives (one pass: the loop is memory-bound).
+// beyond them, and with damage the local ε_eq it gives (one pass: the loop is memory-bound), unless
+// the implicit plastic driver predicts it.
 void Solver::increment_strain() {
   const int domain = int(p_.domain);
 #pragma omp parallel for schedule(static)
@@ -268,8 +272,19 @@ void Solver::increment_strain() {
     material::State& s = p_.state[i];
     for (Tensor2* t : {&s.strain, &s.elastic_strain, &s.plastic_strain, &s.stress}) rotate(*t, rotation);
     strain_new_[i] = s.strain + embed(0.5 * (L + L.transpose()) * dt_);
-    if (options_.damage) p_.equivalent_strain[i] = material::local_equivalent_strain(parameters_, options_, s, strain_new_[i]);
+    if (options_.damage && !implicit_driver_)
+      p_.equivalent_strain[i] = material::local_equivalent_strain(parameters_, options_, s, strain_new_[i]);
   }
+}
+
+// The implicit plastic driver (sph.plastic_driver): local ε_eq of εᵖ_n+1 from a trial update at
+// frozen d_n, so that damage follows the plasticity of this step (docs/model.md §3).
+void Solver::predict_equivalent_strain() {
+  if (!implicit_driver_) return;
+  const int domain = int(p_.domain);
+#pragma omp parallel for schedule(static)
+  for (int i = 0; i < domain; ++i)
+    p_.equivalent_strain[i] = material::predicted_equivalent_strain(parameters_, options_, p_.state[i], strain_new_[i]);
 }
 
 // ε̄_eq by Eq. 31 (integral, normalised or raw), Eq. 33 (gradient, l²·Morris Laplacian), or

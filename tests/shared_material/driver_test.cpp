@@ -7,6 +7,11 @@
 //   extension   ε_eq = 1.3087921854240732·e,   compression ε_eq = 0.05879218542407294·|e|.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <vector>
+
 #include "crushband/material/cam_clay.hpp"
 #include "crushband/material/damage.hpp"
 #include "test_support.hpp"
@@ -122,5 +127,80 @@ TEST(DamageDriver, GatedGrowsOnlyInPlasticStepsAndThenToTheHandValue) {
       const double expected = grows ? step.eq : p.kappa0;
       EXPECT_NEAR(u.state.kappa, expected, hand_tolerance * expected) << to_string(driver) << " " << step.e;
     }
+  }
+}
+
+namespace {
+// The local Tuffeau point of PlasticKeepsKappaAtThresholdUntilAfterTheFirstPlasticStep: from the
+// pre-stressed state at σ_c = −2.5 MPa along ε = e·diag(0.3, −1, 0), steps of Δe, ε̄ the local ε_eq
+// of the plastic driver, lagged (εᵖ_n) or implicit (the predicted εᵖ_n+1).
+const Tensor2 path_direction = diag(0.3, -1.0, 0.0);
+
+Update plastic_driver_step(const Parameters& p, const State& s, const Tensor2& e, bool implicit) {
+  const ModelOptions o = driven_by(DamageDriver::plastic);
+  const double eq = implicit ? predicted_equivalent_strain(p, o, s, e) : local_equivalent_strain(p, o, s, e);
+  return update(p, o, s, e, eq, false);
+}
+
+// d and σ_yy at e = 4e-4·k, k = 1…30 (to e = 1.2e-2), common to every step count divisible by 30.
+struct PathSamples {
+  std::vector<double> damage, stress;
+};
+PathSamples drive_plastic(const Parameters& p, bool implicit, int steps) {
+  State s = initial_state(p, -2.5e6);
+  PathSamples out;
+  for (int i = 1; i <= steps; ++i) {
+    const Update u = plastic_driver_step(p, s, path_direction * (1.2e-2 * i / steps), implicit);
+    EXPECT_EQ(u.status, UpdateStatus::ok);
+    s = u.state;
+    if ((i * 30) % steps == 0) out.damage.push_back(s.damage), out.stress.push_back(s.stress(1, 1));
+  }
+  return out;
+}
+
+double max_gap(const std::vector<double>& a, const std::vector<double>& b) {
+  double gap = 0.0;
+  for (std::size_t k = 0; k < a.size(); ++k) gap = std::max(gap, std::abs(a[k] - b[k]));
+  return gap;
+}
+}  // namespace
+
+TEST(DamageDriver, PredictedPlasticStrainIsTheUpdatesAtFrozenDamage) {
+  const Parameters p = preset_or_die("tuffeau");
+  const ModelOptions o = driven_by(DamageDriver::plastic);
+  State s = initial_state(p, -2.5e6);
+  int plastic = 0, damaging = 0;
+  for (int i = 1; i <= 700; ++i) {
+    const Tensor2 e = path_direction * (1e-5 * i);
+    const Tensor2 predicted = predicted_plastic_strain(p, o, s, e);
+    // At any ε̄ ≤ κ_n damage keeps d_n, and the update's εᵖ_n+1 is the prediction bit for bit
+    // (elastic steps: εᵖ_n). With κ growing, the moduli f(d_n+1) < f(d_n) change the return.
+    for (double nonlocal : {s.kappa, 0.5 * s.kappa})
+      EXPECT_EQ(predicted, update(p, o, s, e, nonlocal, false).state.plastic_strain) << "e = " << 1e-5 * i;
+    const Update u = plastic_driver_step(p, s, e, true);
+    plastic += u.state.plastic;
+    damaging += u.state.damage_growing;
+    s = u.state;
+  }
+  std::printf("%d plastic, %d damaging steps of 700\n", plastic, damaging);
+  EXPECT_GT(plastic, 100);  // the path yields before e = 7e-3
+  EXPECT_GT(damaging, 10);  // and starts to crush
+}
+
+// The lag is one step's Δεᵖ, so the gap between the drivers is first order in the step: past the
+// snap of the first damage growth (d′(κ0) = 1/κ0 + ab = 5390, which the coarser steps do not
+// resolve), each halving of Δe halves the largest gaps in d and σ_yy along the path.
+TEST(DamageDriver, ImplicitAndLaggedPlasticDriversAgreeAsTheStepGoesToZero) {
+  const Parameters p = preset_or_die("tuffeau");
+  double previous_d = 0.0, previous_stress = 0.0;
+  for (int steps : {1920, 3840, 7680, 15360}) {
+    const PathSamples lagged = drive_plastic(p, false, steps), implicit = drive_plastic(p, true, steps);
+    const double gap_d = max_gap(lagged.damage, implicit.damage), gap_stress = max_gap(lagged.stress, implicit.stress);
+    std::printf("%5d steps: largest gap in d %.3e, in syy %.3e Pa\n", steps, gap_d, gap_stress);
+    if (steps > 1920) {  // first order: the ratio tends to 2 (measured 2.07 → 2.01 over these)
+      EXPECT_NEAR(previous_d / gap_d, 2.0, 0.25) << steps;
+      EXPECT_NEAR(previous_stress / gap_stress, 2.0, 0.25) << steps;
+    }
+    previous_d = gap_d, previous_stress = gap_stress;
   }
 }

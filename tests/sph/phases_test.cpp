@@ -26,7 +26,7 @@ TEST(SolverPhases, PhaseTimesAddUpToTheWallTimeOfTheSteps) {
     EXPECT_GT(phase.seconds, 0.0) << phase.name << " was never timed";
     total += phase.seconds;
   }
-  EXPECT_EQ(solver.phase_times().size(), 12u);
+  EXPECT_EQ(solver.phase_times().size(), 13u);
   EXPECT_LE(total, wall * (1.0 + 1e-9));
   EXPECT_GE(total, 0.95 * wall) << "phases " << total << " s, steps " << wall << " s";
   solver.reset_phase_times();

@@ -1,6 +1,7 @@
 // The studies that run the solvers: SPH against FEM, the paper's resolution and length-scale
 // studies of Bentheim, the open readings of the model, and the speed–accuracy trade-off. The
 // paper's figures come from cases/paper/figures.toml (load_paper), by group name.
+#include <algorithm>
 #include <cmath>
 #include <map>
 
@@ -296,10 +297,15 @@ SuiteReport readings_suite(const SuiteOptions& o) {
 namespace {
 
 struct Setting {
-  int family;  // 0: SPH time scaling, 1: SPH resolution, 2: FEM element size
+  int family;  // 0: SPH time scaling, 1: SPH resolution, 2: FEM element size, 3: SPH time step C0
   std::string label;
   StudyCase study;
 };
+
+// The SPH at the Courant number C0 (sph.C0), the scene's plastic driver.
+Setting courant_setting(const std::string& c0) {
+  return {3, "C0 " + c0, {"tradeoff_C0_" + c0, "bentheim_notched.toml", {"sph.C0=" + c0}}};
+}
 
 // The SPH and the FEM settings, each list ending with its reference (the finest run).
 const std::vector<std::vector<Setting>>& tradeoff_settings() {
@@ -311,7 +317,9 @@ const std::vector<std::vector<Setting>>& tradeoff_settings() {
        {0, "delta 0.5 mm, speed x1000 (reference)", bentheim_sph}},
       {{2, "h_e 2 mm", {"tradeoff_fem2.0", "bentheim_notched.toml", {"fem.element_size=2.0e-3"}, true}},
        {2, "h_e 1 mm", {"tradeoff_fem1.0", "bentheim_notched.toml", {"fem.element_size=1.0e-3"}, true}},
-       {2, "h_e 0.5 mm (reference)", bentheim_fem}}};
+       {2, "h_e 0.5 mm (reference)", bentheim_fem}},
+      {courant_setting("1.0"), courant_setting("0.5"), courant_setting("0.25"),
+       {3, "C0 0.1, the scene's (reference)", bentheim_sph}}};
   return all;
 }
 
@@ -363,7 +371,9 @@ SuiteReport tradeoff_suite(const SuiteOptions& options) {
                     series(1, "peak_error", "SPH resolution: |peak error|"),
                     series(1, "curve_rms_over_peak", "SPH resolution: curve RMS / peak"),
                     series(2, "peak_error", "FEM element size: |peak error|"),
-                    series(2, "curve_rms_over_peak", "FEM element size: curve RMS / peak")}};
+                    series(2, "curve_rms_over_peak", "FEM element size: curve RMS / peak"),
+                    series(3, "peak_error", "SPH time step C0: |peak error|"),
+                    series(3, "curve_rms_over_peak", "SPH time step C0: curve RMS / peak")}};
     p.log_x = p.log_y = true;
     io::write_figure(dir / "tradeoff.png", {p});
     r.files.push_back(dir / "tradeoff.png");
@@ -374,7 +384,10 @@ SuiteReport tradeoff_suite(const SuiteOptions& options) {
 std::vector<StudyRun> study_runs(const std::string& suite, const SuiteOptions& o) {
   require_suite(suite);
   std::vector<StudyRun> runs;
-  const auto add = [&](const StudyCase& c, const SuiteOptions& options) { runs.push_back({c, options}); };
+  const auto add = [&](const StudyCase& c, const SuiteOptions& options) {  // once each: families share references
+    if (std::none_of(runs.begin(), runs.end(), [&](const StudyRun& r) { return r.study.tag == c.tag; }))
+      runs.push_back({c, options});
+  };
   if (suite == "compare") add(bentheim_sph, o), add(bentheim_fem, o);
   for (const StudyRow& row : suite == "resolution" ? resolution_rows(o)
                              : suite == "length_scale" ? length_scale_rows(o)

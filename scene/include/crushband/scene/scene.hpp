@@ -40,6 +40,10 @@ struct Heterogeneity {
 // viscosity (docs/model.md §3): their platen's, or mirrored about it (Adami, Hu & Adams 2012).
 enum class DummyVelocity { platen, mirrored };
 
+// Which plastic strain drives damage (damage.driver = "plastic") in the SPH's explicit step
+// (docs/model.md §3): εᵖ_n+1 predicted within the step, or εᵖ_n of the step before.
+enum class PlasticDriver { implicit, lagged };
+
 struct SphSettings {
   double spacing = 0.0;        // Δ [m]
   double kh = 1.5;             // h = k_h Δ
@@ -51,6 +55,7 @@ struct SphSettings {
   double viscosity_alpha = 0.2, viscosity_beta = 0.4;  // Monaghan α_π, β_π
   bool kernel_correction = false;  // gradient correction at free surfaces (docs/model.md §3)
   DummyVelocity dummy_velocity = DummyVelocity::platen;
+  PlasticDriver plastic_driver = PlasticDriver::implicit;
 };
 
 enum class PathControl { displacement, dissipation, neck };

@@ -67,4 +67,14 @@ DrivingStrain equivalent_strain_before_update(const Parameters& p, const ModelOp
 DrivingStrain equivalent_strain_after_update(const Parameters& p, const ModelOptions& o, const State& state_n,
                                              const Update& u);
 
+// The predictor of an explicit solver's implicit plastic driver (docs/model.md §3): εᵖ_n+1 of this
+// step's update (Eqs. 15–20) with damage frozen at d_n (κ held at κ_n, moduli f(d_n)), exact where
+// κ does not grow in the step; εᵖ_n where that trial update fails (the update proper reports it).
+Tensor2 predicted_plastic_strain(const Parameters& p, const ModelOptions& o, const State& state_n,
+                                 const Tensor2& strain_new);
+// The local ε_eq (Eq. 2) of an explicit solver's implicit driver: `plastic` reads the predicted
+// εᵖ_n+1 rather than εᵖ_n; the other drivers as local_equivalent_strain (they lag nothing).
+double predicted_equivalent_strain(const Parameters& p, const ModelOptions& o, const State& state_n,
+                                   const Tensor2& strain_new);
+
 }  // namespace crushband::material

@@ -108,8 +108,8 @@ class Solver {
  private:
   // The phases of one step (docs/model.md §3), in step()'s order; phase_names in solver.cpp.
   enum class Phase {
-    neighbour_list, kernel_cache, dummy_particles, velocity_gradient, strain_increment, nonlocal_average,
-    material_update, momentum, integration, platens, stability_check, energies_and_clock, count
+    neighbour_list, kernel_cache, dummy_particles, velocity_gradient, strain_increment, plastic_predictor,
+    nonlocal_average, material_update, momentum, integration, platens, stability_check, energies_and_clock, count
   };
   // Runs one phase (a member function) and adds the wall time since the previous one ended to its timer.
   template <class Work>
@@ -119,6 +119,7 @@ class Solver {
   void extrapolate_to_dummies();
   void velocity_gradient_and_continuity();
   void increment_strain();
+  void predict_equivalent_strain();
   void nonlocal_average();
   void update_material();
   void momentum();
@@ -143,6 +144,7 @@ class Solver {
   Particles p_;
   double skin_ = 0.0, dt_ = 0.0, wave_speed_ = 0.0, gradient_length2_ = 0.0;
   double platen_velocity_ = 0.0;  // top platen, y
+  bool implicit_driver_ = false;  // damage driven by the predicted εᵖ_n+1 (sph.plastic_driver)
   long step_ = 0;
   double time_ = 0.0, axial_strain_ = 0.0;
   double external_work_ = 0.0, internal_work_ = 0.0, viscous_work_ = 0.0;
