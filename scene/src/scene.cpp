@@ -64,7 +64,7 @@ SphSettings read_sph(TableReader t, const Loading& loading) {
   s.dummy_velocity = t.enumeration<DummyVelocity>(
       "dummy_velocity", {{"platen", DummyVelocity::platen}, {"mirrored", DummyVelocity::mirrored}});
   s.plastic_driver = t.enumeration<PlasticDriver>(
-      "plastic_driver", {{"implicit", PlasticDriver::implicit}, {"lagged", PlasticDriver::lagged}});
+      "plastic_driver", {{"lagged", PlasticDriver::lagged}, {"implicit", PlasticDriver::implicit}});
   t.finish();
   return s;
 }

@@ -47,7 +47,7 @@ TEST(Scene, DefaultSceneReadsAsTheModelDescribesIt) {
   ASSERT_TRUE(s.sph);
   EXPECT_EQ(s.sph->boundary_layers, 3);  // ⌈2 k_h⌉ at k_h = 1.5
   EXPECT_EQ(s.sph->dummy_velocity, DummyVelocity::platen);
-  EXPECT_EQ(s.sph->plastic_driver, PlasticDriver::implicit);
+  EXPECT_EQ(s.sph->plastic_driver, PlasticDriver::lagged);
   ASSERT_TRUE(s.fem);
   EXPECT_EQ(s.fem->degree_displacement, 2);
   EXPECT_NE(s.text.find("[geometry]"), std::string::npos);
@@ -64,7 +64,7 @@ TEST(Scene, BadScenesAreRejectedWithTheKeyAndRange) {
   has(error_of(base + "[sph]\ndelta = 1e-3\ndummy_velocity = \"mirror\"\n"), "\"platen\", \"mirrored\"");
   has(error_of(base + "[sph]\ndelta = 1e-3\nplastic_driver = \"explicit\"\n"),
       "'sph.plastic_driver' = \"explicit\"");
-  has(error_of(base + "[sph]\ndelta = 1e-3\nplastic_driver = \"explicit\"\n"), "\"implicit\", \"lagged\"");
+  has(error_of(base + "[sph]\ndelta = 1e-3\nplastic_driver = \"explicit\"\n"), "\"lagged\", \"implicit\"");
   has(error_of(base + "[sph]\ndelta = -1e-3\n"), "sph.delta");
   has(error_of(base + "[sph]\ndelta = 1e-3\n[geometry.notch]\nheight = 1e-3\ndepth = 6e-3\n"),
       "geometry.notch.depth' = 0.006: must be in (0, 0.005)");

@@ -41,8 +41,8 @@ struct Heterogeneity {
 enum class DummyVelocity { platen, mirrored };
 
 // Which plastic strain drives damage (damage.driver = "plastic") in the SPH's explicit step
-// (docs/model.md §3): εᵖ_n+1 predicted within the step, or εᵖ_n of the step before.
-enum class PlasticDriver { implicit, lagged };
+// (docs/model.md §3): εᵖ_n of the step before, or εᵖ_n+1 predicted within the step.
+enum class PlasticDriver { lagged, implicit };
 
 struct SphSettings {
   double spacing = 0.0;        // Δ [m]
@@ -55,7 +55,7 @@ struct SphSettings {
   double viscosity_alpha = 0.2, viscosity_beta = 0.4;  // Monaghan α_π, β_π
   bool kernel_correction = false;  // gradient correction at free surfaces (docs/model.md §3)
   DummyVelocity dummy_velocity = DummyVelocity::platen;
-  PlasticDriver plastic_driver = PlasticDriver::implicit;
+  PlasticDriver plastic_driver = PlasticDriver::lagged;
 };
 
 enum class PathControl { displacement, dissipation, neck };
