@@ -86,6 +86,8 @@ SphSettings read_sph(TableReader t, double run_extent) {
   s.dummy_velocity = t.enumeration<DummyVelocity>(
       "dummy_velocity", {{"platen", DummyVelocity::platen}, {"mirrored", DummyVelocity::mirrored}});
   s.artificial_stress = t.number("artificial_stress", Range::closed(0.0, 1.0), s.artificial_stress);
+  s.plastic_driver = t.enumeration<PlasticDriver>(
+      "plastic_driver", {{"lagged", PlasticDriver::lagged}, {"implicit", PlasticDriver::implicit}});
   t.finish();
   return s;
 }

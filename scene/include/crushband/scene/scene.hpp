@@ -52,6 +52,10 @@ struct Heterogeneity {
 // viscosity (docs/model.md §3): their platen's, or mirrored about it (Adami, Hu & Adams 2012).
 enum class DummyVelocity { platen, mirrored };
 
+// Which plastic strain drives damage (damage.driver = "plastic") in the SPH's explicit step
+// (docs/model.md §3): εᵖ_n of the step before, or εᵖ_n+1 predicted within the step.
+enum class PlasticDriver { lagged, implicit };
+
 struct SphSettings {
   double spacing = 0.0;        // Δ [m]
   double kh = 1.5;             // h = k_h Δ
@@ -64,6 +68,7 @@ struct SphSettings {
   bool kernel_correction = false;  // gradient correction at free surfaces (docs/model.md §3)
   DummyVelocity dummy_velocity = DummyVelocity::platen;
   double artificial_stress = 0.0;  // ε of Monaghan's (2000) artificial stress; 0: off (docs/model.md §3)
+  PlasticDriver plastic_driver = PlasticDriver::lagged;
 };
 
 enum class PathControl { displacement, dissipation, neck };
