@@ -222,27 +222,93 @@ StudyCase bentheim_case(const Reading& reading) {
 
 }  // namespace
 
-SuiteReport readings_suite(const SuiteOptions& o) {
-  const fs::path dir = o.out / "readings";
-  SuiteReport r;
+namespace {
+
+// What the readings suite needs of the paper and the shipped scenes, read once.
+struct ReadingsContext {
+  std::vector<std::string> paper_mode;
+  std::vector<double> confining;
+  std::map<std::string, double> paper_first_band;  // by Tuffeau scene
+  double paper_angle_2p5 = 0.0, paper_neck_width_mm = 0.0;
+};
+
+ReadingsContext readings_context(const SuiteOptions& o) {
+  const PaperFigures figures = load_paper(paper_figures_file(o.cases));
+  ReadingsContext c{figures.tuffeau_modes.mode, figures.tuffeau_modes.confining_MPa,
+                    {{"2p5", 1e-2 * figures.tuffeau_bands_2p5.first_band_pct},
+                     {"4p0", 1e-2 * figures.tuffeau_bands_4p0.first_band_pct}},
+                    figures.tuffeau_bands_2p5.band_angle_deg, neck_band_width_mm(figures)};
+  if (c.confining.size() != tuffeau_scenes.size())
+    throw scene::InputError(paper_figures_file(o.cases).string() + ": [tuffeau.modes] must list the " +
+                            std::to_string(tuffeau_scenes.size()) + " shipped Tuffeau confinements");
+  return c;
+}
+
+// The name of the reading the shipped Bentheim scene uses.
+std::string shipped_reading(const SuiteOptions& o) {
   const material::ModelOptions shipped = scene::load_scene(o.cases / "bentheim_notched.toml").model.options;
-  std::string shipped_reading = "none of these";
   for (const Reading& candidate : readings()) {
     const material::ModelOptions m = scene::load_scene(o.cases / "bentheim_notched.toml", candidate.set).model.options;
     if (m.driver == shipped.driver && m.strain_reference == shipped.strain_reference && m.stress_form == shipped.stress_form)
-      shipped_reading = candidate.name;
+      return candidate.name;
   }
-  const PaperFigures figures = load_paper(paper_figures_file(o.cases));
-  const auto& paper_mode = figures.tuffeau_modes.mode;
-  const auto& confining = figures.tuffeau_modes.confining_MPa;
-  const std::vector<std::string>& scenes = tuffeau_scenes;
-  if (confining.size() != scenes.size())
-    throw scene::InputError(paper_figures_file(o.cases).string() + ": [tuffeau.modes] must list the " +
-                            std::to_string(scenes.size()) + " shipped Tuffeau confinements");
-  const std::map<std::string, double> paper_first_band = {{"2p5", 1e-2 * figures.tuffeau_bands_2p5.first_band_pct},
-                                                          {"4p0", 1e-2 * figures.tuffeau_bands_4p0.first_band_pct}};
-  const double paper_angle_2p5 = figures.tuffeau_bands_2p5.band_angle_deg, paper_neck_width_mm = neck_band_width_mm(figures);
+  return "none of these";
+}
 
+// One reading on the Tuffeau series: modes matched, onset errors and the −2.5 MPa band angle.
+struct TuffeauScore {
+  int matched = 0;
+  double onset_error = 0.0, angle_2p5 = NAN;
+  std::map<std::string, double> onset;
+};
+
+TuffeauScore score_tuffeau_series(const Reading& reading, const ReadingsContext& ctx, const SuiteOptions& o,
+                                  io::CsvWriter& runs) {
+  TuffeauScore t;
+  for (std::size_t k = 0; k < tuffeau_scenes.size(); ++k) {
+    const std::string& scene = tuffeau_scenes[k];
+    const CaseResult c = run_case(tuffeau_case(scene, reading), o);
+    const auto particles = io::read_csv(c.dir / "final_particles.csv");
+    const double spacing = scene::load_scene(c.dir / "scene.toml").sph->spacing;
+    const BandPattern b = band_pattern(particles.at("x"), particles.at("y"), particles.at("damage"), spacing);
+    const double first = first_band_strain(c.dir / "curve.csv");
+    const bool match = b.mode == mode_category(ctx.paper_mode[k]);
+    t.matched += match;
+    if (scene == "2p5") t.angle_2p5 = b.angle_deg;
+    const auto paper = ctx.paper_first_band.find(scene);
+    if (paper != ctx.paper_first_band.end()) {
+      t.onset[scene] = first < 0.0 ? NAN : first - paper->second;
+      t.onset_error += first < 0.0 ? 1.0 : std::abs(first - paper->second);
+    }
+    runs.row({reading.name, "tuffeau_" + scene, number(ctx.confining[k], 3), first < 0.0 ? "" : number(100.0 * first, 4),
+              paper != ctx.paper_first_band.end() ? number(100.0 * paper->second, 3) : "", b.mode, ctx.paper_mode[k],
+              match ? "yes" : "no", number(b.angle_deg, 3), number(b.concentration, 3), number(b.crushed_fraction, 3),
+              number(c.peak * 1e-6, 4), mean_width_cell(c), (c.dir / "final_state.png").string()});
+  }
+  return t;
+}
+
+// One reading on the Bentheim scene: its band, and whether it is horizontal through the neck.
+std::pair<CaseResult, BandPattern> bentheim_reading(const Reading& reading, const SuiteOptions& o, io::CsvWriter& runs,
+                                                    bool& neck) {
+  const CaseResult c = run_case(bentheim_case(reading), o);
+  const auto particles = io::read_csv(c.dir / "final_particles.csv");
+  const scene::Scene s = scene::load_scene(c.dir / "scene.toml");
+  const BandPattern b = band_pattern(particles.at("x"), particles.at("y"), particles.at("damage"), s.sph->spacing);
+  neck = b.mode == "horizontal compaction band" && std::abs(b.offset - 0.5 * s.geometry.height) < 2.0e-3;
+  runs.row({reading.name, "bentheim_notched", "-250", number(100.0 * first_band_strain(c.dir / "curve.csv"), 4), "",
+            b.mode, "single compaction band through the neck", neck ? "yes" : "no", number(b.angle_deg, 3),
+            number(b.concentration, 3), number(b.crushed_fraction, 3), number(c.peak * 1e-6, 4),
+            mean_width_cell(c), (c.dir / "final_state.png").string()});
+  return {c, b};
+}
+
+}  // namespace
+
+SuiteReport readings_suite(const SuiteOptions& o) {
+  const fs::path dir = o.out / "readings";
+  SuiteReport r;
+  const ReadingsContext ctx = readings_context(o);
   io::CsvWriter runs(dir / "readings_runs.csv",
                         {"reading", "scene", "confining_MPa", "first_band_strain_pct", "paper_first_band_pct", "mode",
                          "paper_mode", "match", "band_angle_deg", "concentration", "crushed_fraction", "peak_MPa",
@@ -254,53 +320,26 @@ SuiteReport readings_suite(const SuiteOptions& o) {
   std::string winner;
   double best = -1.0, best_onset = INFINITY;
   for (const Reading& reading : readings()) {
-    int matched = 0;
-    double onset_error = 0.0, angle_2p5 = NAN;
-    std::map<std::string, double> onset;
-    for (std::size_t k = 0; k < scenes.size(); ++k) {
-      const CaseResult c = run_case(tuffeau_case(scenes[k], reading), o);
-      const auto particles = io::read_csv(c.dir / "final_particles.csv");
-      const double spacing = scene::load_scene(c.dir / "scene.toml").sph->spacing;
-      const BandPattern b = band_pattern(particles.at("x"), particles.at("y"), particles.at("damage"), spacing);
-      const double first = first_band_strain(c.dir / "curve.csv");
-      const bool match = b.mode == mode_category(paper_mode[k]);
-      matched += match;
-      if (scenes[k] == "2p5") angle_2p5 = b.angle_deg;
-      const auto paper = paper_first_band.find(scenes[k]);
-      if (paper != paper_first_band.end()) {
-        onset[scenes[k]] = first < 0.0 ? NAN : first - paper->second;
-        onset_error += first < 0.0 ? 1.0 : std::abs(first - paper->second);
-      }
-      runs.row({reading.name, "tuffeau_" + scenes[k], number(confining[k], 3), first < 0.0 ? "" : number(100.0 * first, 4),
-                paper != paper_first_band.end() ? number(100.0 * paper->second, 3) : "", b.mode, paper_mode[k],
-                match ? "yes" : "no", number(b.angle_deg, 3), number(b.concentration, 3), number(b.crushed_fraction, 3),
-                number(c.peak * 1e-6, 4), mean_width_cell(c), (c.dir / "final_state.png").string()});
-    }
-    const CaseResult c = run_case(bentheim_case(reading), o);
-    const auto particles = io::read_csv(c.dir / "final_particles.csv");
-    const scene::Scene s = scene::load_scene(c.dir / "scene.toml");
-    const BandPattern b = band_pattern(particles.at("x"), particles.at("y"), particles.at("damage"), s.sph->spacing);
-    const bool neck = b.mode == "horizontal compaction band" && std::abs(b.offset - 0.5 * s.geometry.height) < 2.0e-3;
-    runs.row({reading.name, "bentheim_notched", "-250", number(100.0 * first_band_strain(c.dir / "curve.csv"), 4), "",
-              b.mode, "single compaction band through the neck", neck ? "yes" : "no", number(b.angle_deg, 3),
-              number(b.concentration, 3), number(b.crushed_fraction, 3), number(c.peak * 1e-6, 4),
-              mean_width_cell(c), (c.dir / "final_state.png").string()});
+    TuffeauScore t = score_tuffeau_series(reading, ctx, o, runs);
+    bool neck = false;
+    const auto [c, b] = bentheim_reading(reading, o, runs, neck);
     // Score: Tuffeau modes matched plus one for the neck band; ties go to the smaller onset error.
-    const double points = matched + (neck ? 1.0 : 0.0);
-    score.row({reading.name, std::to_string(matched), number(100.0 * onset["2p5"], 3), number(100.0 * onset["4p0"], 3),
-               number(angle_2p5, 3), number(angle_2p5 - paper_angle_2p5, 3), neck ? "yes" : "no",
-               mean_width_cell(c), c.mean_width > 0.0 ? number(c.mean_width * 1e3 / paper_neck_width_mm, 3) : "",
+    const double points = t.matched + (neck ? 1.0 : 0.0);
+    score.row({reading.name, std::to_string(t.matched), number(100.0 * t.onset["2p5"], 3), number(100.0 * t.onset["4p0"], 3),
+               number(t.angle_2p5, 3), number(t.angle_2p5 - ctx.paper_angle_2p5, 3), neck ? "yes" : "no",
+               mean_width_cell(c), c.mean_width > 0.0 ? number(c.mean_width * 1e3 / ctx.paper_neck_width_mm, 3) : "",
                number(c.peak * 1e-6, 4), number(points, 2)});
-    r.lines.push_back(reading.name + ": Tuffeau modes matched " + std::to_string(matched) + "/7, first band at -2.5/-4 MPa " +
-                      number(100.0 * onset["2p5"], 3) + "/" + number(100.0 * onset["4p0"], 3) +
-                      " % from the paper's, band angle at -2.5 MPa " + number(angle_2p5, 3) + " deg (paper " + number(paper_angle_2p5, 3) + "); Bentheim " +
-                      b.mode + (neck ? " through the neck" : "") + ", FWHM " + mean_width_cell(c) +
-                      " mm (paper " + number(paper_neck_width_mm, 3) + "), peak " + number(c.peak * 1e-6, 4) + " MPa");
-    if (points > best || (points == best && onset_error < best_onset)) best = points, best_onset = onset_error, winner = reading.name;
+    r.lines.push_back(reading.name + ": Tuffeau modes matched " + std::to_string(t.matched) + "/7, first band at -2.5/-4 MPa " +
+                      number(100.0 * t.onset["2p5"], 3) + "/" + number(100.0 * t.onset["4p0"], 3) +
+                      " % from the paper's, band angle at -2.5 MPa " + number(t.angle_2p5, 3) + " deg (paper " +
+                      number(ctx.paper_angle_2p5, 3) + "); Bentheim " + b.mode + (neck ? " through the neck" : "") +
+                      ", FWHM " + mean_width_cell(c) + " mm (paper " + number(ctx.paper_neck_width_mm, 3) + "), peak " +
+                      number(c.peak * 1e-6, 4) + " MPa");
+    if (points > best || (points == best && t.onset_error < best_onset)) best = points, best_onset = t.onset_error, winner = reading.name;
   }
+  const std::string shipped = shipped_reading(o);
   r.lines.push_back("measured winner: " + winner + " (score " + number(best, 2) + " of 8); the shipped scenes' reading is " +
-                    shipped_reading +
-                    (winner == shipped_reading ? ", which the measurement supports" : ": the measurement does not support it"));
+                    shipped + (winner == shipped ? ", which the measurement supports" : ": the measurement does not support it"));
   r.lines.push_back("settings: " + travel_note(o) + "; maps: final_state.png of every run (readings_runs.csv, column map)");
   r.files = {dir / "readings_runs.csv", dir / "readings_score.csv"};
   return r;
