@@ -62,6 +62,14 @@ std::string below_minimum(const NewtonReport& r, const char* what, double size, 
   return text + r.failure + ")";
 }
 
+// A step that did not converge: the solver back to the last committed state, the count of cuts
+// up, and no run of easy steps (the caller has halved the step).
+void reject_step(GradientDamageSolver& solver, LoadPathState& s) {
+  solver.reject();
+  ++s.cuts;
+  s.easy_steps = 0;
+}
+
 }  // namespace
 
 LoadPathResult follow_load_path(GradientDamageSolver& solver, const scene::Scene& scene, double target,
@@ -88,10 +96,8 @@ LoadPathResult follow_load_path(GradientDamageSolver& solver, const scene::Scene
       r = solver.solve(-(s.strain + d) * H, s.dt);
       report(r, "dgamma", d);
       if (!r.converged) {
-        solver.reject();
-        ++s.cuts;
         s.step_size = 0.5 * std::abs(d);
-        s.easy_steps = 0;
+        reject_step(solver, s);
         if (s.step_size < f.min_step) return stop(r, "load step", s.step_size, f.min_step);
         continue;
       }
@@ -101,10 +107,8 @@ LoadPathResult follow_load_path(GradientDamageSolver& solver, const scene::Scene
                       : solver.solve_neck(solver.neck_shortening() + s.increment, s.dt);
       report(r, dissipation ? "released" : "neck shortening +", s.increment);
       if (!r.converged) {
-        solver.reject();
-        ++s.cuts;
         s.increment *= 0.5;
-        s.easy_steps = 0;
+        reject_step(solver, s);
         // The smallest increment: the first one scaled as min_step is to initial_step.
         const double minimum = s.first_increment * f.min_step / f.initial_step;
         if (s.increment < minimum)

@@ -67,28 +67,35 @@ SuiteReport run_suite(const std::string& name, const SuiteOptions& o) {
   return r;
 }
 
+namespace {
+
+// continuous_moments.csv: the Wendland C2 moments by quadrature against their exact values, 2D and 3D.
+void write_continuous_moments(const fs::path& dir, SuiteReport& r) {
+  io::CsvWriter t(dir / "continuous_moments.csv", {"dim", "moment", "quadrature", "exact", "difference"});
+  for (int dim : {2, 3}) {
+    const ContinuousMoments m = continuous_moments(dim);
+    const std::vector<std::tuple<std::string, double, double>> rows = {
+        {"A0 = int W", m.zeroth, 1.0},         {"int x1 W", m.first, 0.0},
+        {"int x1 x2 W", m.mixed, 0.0},         {"int x1^3 W", m.third, 0.0},
+        {"A2/h^2", m.second, exact_second_moment(dim)}, {"A4/h^4", m.fourth, exact_fourth_moment(dim)}};
+    double worst = 0.0;
+    for (const auto& [name, q, e] : rows) {
+      t.row({std::to_string(dim), name, number(q, 17), number(e, 17), number(q - e, 3)});
+      worst = std::max(worst, std::abs(q - e));
+    }
+    r.lines.push_back(std::to_string(dim) + "D continuous moments (adaptive Gauss-Kronrod): A0 = " + number(m.zeroth, 16) +
+                      ", A2/h^2 = " + number(m.second, 16) + " (exact " + (dim == 2 ? "5/36" : "2/15") +
+                      "), A4/h^4 = " + number(m.fourth, 16) + " (exact " + (dim == 2 ? "7/792" : "4/495") +
+                      "); largest deviation " + number(worst, 2));
+  }
+}
+
+}  // namespace
+
 SuiteReport kernel_suite(const SuiteOptions& o) {
   const fs::path dir = o.out / "kernel";
   SuiteReport r;
-  {
-    io::CsvWriter t(dir / "continuous_moments.csv", {"dim", "moment", "quadrature", "exact", "difference"});
-    for (int dim : {2, 3}) {
-      const ContinuousMoments m = continuous_moments(dim);
-      const std::vector<std::tuple<std::string, double, double>> rows = {
-          {"A0 = int W", m.zeroth, 1.0},         {"int x1 W", m.first, 0.0},
-          {"int x1 x2 W", m.mixed, 0.0},         {"int x1^3 W", m.third, 0.0},
-          {"A2/h^2", m.second, exact_second_moment(dim)}, {"A4/h^4", m.fourth, exact_fourth_moment(dim)}};
-      double worst = 0.0;
-      for (const auto& [name, q, e] : rows) {
-        t.row({std::to_string(dim), name, number(q, 17), number(e, 17), number(q - e, 3)});
-        worst = std::max(worst, std::abs(q - e));
-      }
-      r.lines.push_back(std::to_string(dim) + "D continuous moments (adaptive Gauss-Kronrod): A0 = " + number(m.zeroth, 16) +
-                        ", A2/h^2 = " + number(m.second, 16) + " (exact " + (dim == 2 ? "5/36" : "2/15") +
-                        "), A4/h^4 = " + number(m.fourth, 16) + " (exact " + (dim == 2 ? "7/792" : "4/495") +
-                        "); largest deviation " + number(worst, 2));
-    }
-  }
+  write_continuous_moments(dir, r);
   const std::vector<std::string> columns = {"dim", "kh", "sum_minus_one", "second_over_A2_minus_one", "gradient_sum",
                                             "checkerboard_eigenvalue"};
   auto row = [](io::CsvWriter& t, const LatticeMoments& m) {
