@@ -8,6 +8,10 @@ packages=(
   build-essential cmake pkg-config
   libeigen3-dev libboost-dev
   libdeal.ii-dev
+  # An optimised BLAS under the FEM's UMFPACK (Debian's default is the reference one): its
+  # factorisations take 0.58 of the time (22578 dofs, measured). Serial, so it adds no threads to
+  # the assembly's.
+  libopenblas0-serial
   libhdf5-openmpi-dev libopenmpi-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libtomlplusplus-dev libcli11-dev nlohmann-json3-dev

@@ -68,6 +68,7 @@ crushband_scene_script(e2e.sph_scenes sph_scenes.sh e2e 600)
 
 crushband_test(fem_tests fem/fem_test.cpp fem/dynamics_test.cpp)
 target_link_libraries(fem_tests PRIVATE fem_reference)
+target_compile_definitions(fem_tests PRIVATE CRUSHBAND_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 crushband_scene_script(long.default_scene default_scene_long.sh long 3600)
 

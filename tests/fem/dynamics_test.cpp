@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include "crushband/fem/gradient_damage.hpp"
@@ -117,4 +119,29 @@ TEST(FemDynamics, EnergyBalanceHoldsThroughYield) {
   EXPECT_NEAR(energy_defect(end) / end.external_work, 0.0, 0.01)
       << "W_ext " << end.external_work << ", E_kin " << end.kinetic_energy << ", W_el " << end.elastic_energy
       << ", D_p " << end.plastic_dissipation << ", W_cp " << end.confinement_plastic_work;
+}
+
+// The shipped Tuffeau −4 MPa scene (cap side), where the quasi-static Newton has no solution at
+// the onset of crushing (docs/model.md §5), in implicit dynamics on a 7 mm mesh: it passes the snap
+// (the whole specimen crushes, d → 1, E_kin/W_ext above 0.1) and reaches γ_a = 1 % within 400 time
+// steps. The budget is the predictor's: with u_n+1 = u_n + Δt v_n + ½Δt² a_n the run takes 211 steps
+// to 1 %; with the quasi-static predictor (platen increment spread linearly over the height, the
+// motion forgotten) it took 669, the time step stuck near 3e-6 of γ_a after the snap.
+TEST(FemDynamics, TuffeauOnTheCapPassesTheCrushingSnapToOnePercent) {
+  const std::vector<std::string> overrides{"fem.dynamics=\"implicit\"", "fem.element_size=7e-3"};
+  const scene::Scene s = scene::load_scene(CRUSHBAND_SOURCE_DIR "/cases/tuffeau_4p0.toml", overrides);
+  fem::GradientDamageSolver solver(s);
+  fem::LoadPathState state = fem::load_path_start(solver, s);
+  double max_damage = 0.0, max_kinetic_ratio = 0.0;
+  const fem::LoadPathResult r =
+      fem::follow_load_path(solver, s, 0.01, state, [&](const fem::NewtonReport&, double, double) {
+        const fem::Measures m = solver.measures();
+        max_damage = std::max(max_damage, m.max_damage);
+        if (m.external_work > 0.0) max_kinetic_ratio = std::max(max_kinetic_ratio, m.kinetic_energy / m.external_work);
+        return state.steps < 400;
+      });
+  EXPECT_TRUE(r.completed) << r.diagnostic << " at gamma_a = " << state.strain << " after " << state.steps
+                           << " steps";
+  EXPECT_GT(max_damage, 0.99);
+  EXPECT_GT(max_kinetic_ratio, 0.1);
 }
