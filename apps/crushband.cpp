@@ -18,6 +18,7 @@
 #include "crushband/scene/scene.hpp"
 #include "crushband/sph/run.hpp"
 #include "crushband/sph/solver.hpp"
+#include "crushband/verification/band_angles.hpp"
 #include "crushband/verification/band_width.hpp"
 #include "crushband/verification/compare.hpp"
 #include "crushband/verification/material_point_driver.hpp"
@@ -288,6 +289,31 @@ int run_bandwidth(const BandwidthCommand& c) {
   return 0;
 }
 
+// crushband bands: the crushed zone's pattern at the end of a finished run of either solver.
+struct BandsCommand {
+  fs::path dir;
+};
+
+void add_bands(CLI::App& app, BandsCommand& c, CLI::App*& sub) {
+  sub = app.add_subcommand("bands", "Mode, band angles, conjugate bands and the neck at the end of an SPH or FEM run");
+  sub->add_option("DIR", c.dir, "output directory of crushband run or crushband fem")->required();
+}
+
+int run_bands(const BandsCommand& c) {
+  const verification::EndField f = verification::end_field_of_run(c.dir);
+  const verification::BandPattern p = verification::band_pattern(f.x, f.y, f.damage, f.spacing);
+  std::cout << "mode: " << p.mode << "; crushed (d >= 0.5) " << 100.0 * p.crushed_fraction << " % of the "
+            << (f.fem ? "cells" : "particles") << "; fullest 4-spacing strip at beta = " << p.angle_deg
+            << " deg from the horizontal, holding " << 100.0 * p.concentration << " % of them\n";
+  const verification::ConjugateBands b = verification::conjugate_bands(f.x, f.y, f.damage, f.spacing);
+  for (const verification::StraightBand& band : b.bands)
+    std::cout << "band: beta = " << band.beta_deg << " deg, " << band.angle_to_sigma1_deg << " deg to sigma1, "
+              << 100.0 * band.share << " % of the crushed, FWHM of d " << band.width * 1e3 << " mm\n";
+  std::cout << "conjugate: " << (b.conjugate ? "yes" : "no") << "; neck " << (b.neck_intact ? "intact" : "crushed")
+            << " (" << 100.0 * b.neck_crushed_fraction << " % crushed)\n";
+  return 0;
+}
+
 // crushband compare: two force curves side by side.
 struct CompareCommand {
   fs::path a, b, plot;
@@ -430,15 +456,18 @@ int main(int argc, char** argv) {
   FemRunCommand fem_run;
   BenchCommand bench;
   BandwidthCommand bandwidth;
+  BandsCommand bands;
   CompareCommand compare;
   VerifyCommand verify;
-  CLI::App *point_app, *bifurcation_app, *sph_app, *bench_app, *fem_app, *bandwidth_app, *compare_app, *verify_app;
+  CLI::App *point_app, *bifurcation_app, *sph_app, *bench_app, *fem_app, *bandwidth_app, *bands_app, *compare_app,
+      *verify_app;
   add_point(app, point, point_app);
   add_bifurcation(app, bifurcation, bifurcation_app);
   add_sph_run(app, sph_run, sph_app);
   add_bench(app, bench, bench_app);
   add_fem_run(app, fem_run, fem_app);
   add_bandwidth(app, bandwidth, bandwidth_app);
+  add_bands(app, bands, bands_app);
   add_compare(app, compare, compare_app);
   add_verify(app, verify, verify_app);
   try {
@@ -453,6 +482,7 @@ int main(int argc, char** argv) {
     if (*verify_app) return run_verify(verify, build, argv[0]);
     if (*compare_app) return run_compare(compare);
     if (*bandwidth_app) return run_bandwidth(bandwidth);
+    if (*bands_app) return run_bands(bands);
     if (*bench_app) return run_bench(bench);
     if (*point_app) return run_point(point);
     if (*bifurcation_app) return run_bifurcation(bifurcation);

@@ -71,6 +71,7 @@ target_link_libraries(fem_tests PRIVATE fem_reference)
 target_compile_definitions(fem_tests PRIVATE CRUSHBAND_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 crushband_scene_script(long.default_scene default_scene_long.sh long 3600)
+crushband_scene_script(long.fem_scenes fem_scenes_long.sh long 43200)
 
 crushband_scene_script(e2e.fem_run fem_run.sh e2e 300)
 

@@ -6,8 +6,9 @@
 set -euo pipefail
 exe=$1 cases=$2 out=$(mktemp -d) here=$(dirname "$0")
 trap 'rm -rf "$out"' EXIT
+# Quasi-static, since the curve's check is static elasticity (in dynamics the reaction has inertia).
 sed -e 's/^element_size = 0.5e-3 .*/element_size = 2.0e-3/' -e 's/^final_strain = 0.018 .*/final_strain = 0.002/' \
-  "$cases/bentheim_notched.toml" > "$out/coarse.toml"
+  -e 's/^dynamics = "implicit" .*/dynamics = "quasi_static"/' "$cases/bentheim_notched.toml" > "$out/coarse.toml"
 (cd "$out" && "$exe" fem coarse.toml --out fem > fem.log 2>&1)
 for f in curve.csv solution.pvd solution_0.vtu final_cells.csv force_strain.png final_state.png \
   force_strain.pdf final_state.pdf; do

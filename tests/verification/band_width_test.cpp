@@ -3,10 +3,15 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "crushband/verification/band_width.hpp"
+#include "crushband/verification/studies.hpp"
 
 using namespace crushband::verification;
 
@@ -77,4 +82,41 @@ TEST(BandWidth, AFlatProfileIsNoBand) {
     f.push_back(0.05 + 1e-4 * std::sin(300.0 * s.back()));
   }
   EXPECT_FALSE(fit_gaussian(s, f).found);
+}
+
+// An FEM run folder (the Bentheim scene at 1 mm elements and a final_cells.csv on their grid): a crushed
+// horizontal row through the neck, and a diagonal of plastic strain without damage. The end field
+// carries the cells' damage at their centres with the element size as spacing, so the pattern is
+// the row (β = 0), whatever the plastic strain does; a field read from the wrong column, or at
+// the SPH's spacing, finds the diagonal or a strip of the wrong width.
+TEST(BandWidth, TheEndFieldOfAnFemRunIsItsCellsDamageAtTheElementSize) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "crushband_end_field_test";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  {  // the shipped scene with 1 mm elements (its SPH spacing stays 0.5 mm)
+    std::ifstream in(CRUSHBAND_SOURCE_DIR "/cases/bentheim_notched.toml");
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const std::string shipped = "element_size = 0.5e-3";
+    ASSERT_NE(text.find(shipped), std::string::npos);
+    text.replace(text.find(shipped), shipped.size(), "element_size = 1.0e-3");
+    std::ofstream(dir / "scene.toml") << text;
+  }
+  std::ofstream cells(dir / "final_cells.csv");
+  cells << "x,y,width,height,eps_acc_p,damage,pc,kappa\n";
+  const double h = 1e-3, W = 18.4e-3, H = 38.1e-3;  // the element size, the specimen
+  for (double y = 0.5 * h; y < H; y += h)
+    for (double x = -0.5 * W + 0.5 * h; x < 0.5 * W; x += h) {
+      const bool row = std::abs(y - 0.5 * H) < 0.6e-3, diagonal = std::abs(y - 0.5 * H - x) < 0.6e-3;
+      cells << x << ',' << y << ',' << h << ',' << h << ',' << (diagonal ? 0.05 : 0.0) << ',' << (row ? 1.0 : 0.0)
+            << ",-1e8,0\n";
+    }
+  cells.close();
+  const EndField f = end_field_of_run(dir);
+  EXPECT_TRUE(f.fem);
+  EXPECT_DOUBLE_EQ(f.spacing, 1e-3);
+  const BandPattern p = band_pattern(f.x, f.y, f.damage, f.spacing);
+  EXPECT_EQ(p.mode, "horizontal compaction band");
+  EXPECT_NEAR(p.angle_deg, 0.0, 0.5);  // the 1° scan of band_pattern
+  EXPECT_NEAR(p.concentration, 1.0, 1e-12);
+  std::filesystem::remove_all(dir);
 }

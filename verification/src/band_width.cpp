@@ -118,18 +118,27 @@ std::vector<BandSection> band_widths_of_particles(std::span<const double> x, std
   return out;
 }
 
-std::vector<BandSection> band_widths_of_run(const std::filesystem::path& run_dir, std::span<const double> xs) {
+EndField end_field_of_run(const std::filesystem::path& run_dir) {
   const scene::Scene sc = scene::load_scene(run_dir / "scene.toml");
-  const bool fem = std::filesystem::exists(run_dir / "final_cells.csv");
-  if (fem ? !sc.fem : !sc.sph) throw std::runtime_error((run_dir / "scene.toml").string() + ": no section for this run");
-  const auto data = io::read_csv(run_dir / (fem ? "final_cells.csv" : "final_particles.csv"));
-  if (!fem)
-    return band_widths_of_particles(data.at("x"), data.at("y"), data.at("eps_acc_p"), sc.sph->kh * sc.sph->spacing,
-                                    sc.sph->spacing, sc.geometry.height, xs);
-  const std::vector<double> s = line_points(sc.fem->element_size, sc.geometry.height);
+  EndField f;
+  f.fem = std::filesystem::exists(run_dir / "final_cells.csv");
+  if (f.fem ? !sc.fem : !sc.sph) throw std::runtime_error((run_dir / "scene.toml").string() + ": no section for this run");
+  auto data = io::read_csv(run_dir / (f.fem ? "final_cells.csv" : "final_particles.csv"));
+  f.x = std::move(data.at("x")), f.y = std::move(data.at("y"));
+  f.damage = std::move(data.at("damage")), f.plastic_strain = std::move(data.at("eps_acc_p"));
+  f.spacing = f.fem ? sc.fem->element_size : sc.sph->spacing;
+  return f;
+}
+
+std::vector<BandSection> band_widths_of_run(const std::filesystem::path& run_dir, std::span<const double> xs) {
+  const EndField f = end_field_of_run(run_dir);
+  const scene::Scene sc = scene::load_scene(run_dir / "scene.toml");
+  if (!f.fem)
+    return band_widths_of_particles(f.x, f.y, f.plastic_strain, sc.sph->kh * f.spacing, f.spacing, sc.geometry.height,
+                                    xs);
+  const std::vector<double> s = line_points(f.spacing, sc.geometry.height);
   std::vector<BandSection> out;
-  for (double x0 : xs)
-    out.push_back(section(x0, s, sample_cells_on_vertical_line(data.at("x"), data.at("y"), data.at("eps_acc_p"), x0, s)));
+  for (double x0 : xs) out.push_back(section(x0, s, sample_cells_on_vertical_line(f.x, f.y, f.plastic_strain, x0, s)));
   return out;
 }
 

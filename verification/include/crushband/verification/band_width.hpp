@@ -44,6 +44,16 @@ std::vector<BandSection> band_widths_of_particles(std::span<const double> x, std
 // point) over the specimen height.
 std::vector<BandSection> band_widths_of_run(const std::filesystem::path& run_dir, std::span<const double> xs);
 
+// The fields at the end of a run of either solver, as band_pattern and conjugate_bands read them:
+// an SPH run's particles (final_particles.csv) at its spacing Δ, or an FEM run's cell averages
+// (final_cells.csv) at their centres, the element size as the spacing.
+struct EndField {
+  std::vector<double> x, y, damage, plastic_strain;
+  double spacing = 0.0;
+  bool fem = false;
+};
+EndField end_field_of_run(const std::filesystem::path& run_dir);
+
 // The value of the nearest cell centre at each (x0, s_k): point evaluation of cell data.
 std::vector<double> sample_cells_on_vertical_line(std::span<const double> x, std::span<const double> y,
                                                   std::span<const double> value, double x0, std::span<const double> s);
