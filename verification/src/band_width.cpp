@@ -122,6 +122,9 @@ EndField end_field_of_run(const std::filesystem::path& run_dir) {
   const scene::Scene sc = scene::load_scene(run_dir / "scene.toml");
   EndField f;
   f.fem = std::filesystem::exists(run_dir / "final_cells.csv");
+  if (!f.fem && !std::filesystem::exists(run_dir / "final_particles.csv"))
+    throw std::runtime_error(run_dir.string() + ": neither final_particles.csv (SPH) nor final_cells.csv (FEM): " +
+                             "the run has not finished, or this is not a run folder");
   if (f.fem ? !sc.fem : !sc.sph) throw std::runtime_error((run_dir / "scene.toml").string() + ": no section for this run");
   auto data = io::read_csv(run_dir / (f.fem ? "final_cells.csv" : "final_particles.csv"));
   f.x = std::move(data.at("x")), f.y = std::move(data.at("y"));
