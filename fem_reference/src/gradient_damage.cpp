@@ -823,7 +823,8 @@ NewtonReport GradientDamageSolver::Impl::newton(double uy) {
 // The predictor: quasi-static, the homogeneous field (0, Δu·y/H) of the platen increment added
 // to every u_y, so the first iterate is not a strain concentrated in the top row of cells; in
 // dynamics, the motion continued at constant acceleration, u_n + Δt v_n + ½Δt² a_n (through a
-// snap the specimen keeps moving between steps; measured: 20-40 % fewer Newton iterations).
+// snap the specimen keeps moving between steps; measured on Tuffeau −4 MPa at 7 mm: 211 time
+// steps to γ_a = 1 % against 669).
 // Then the platen values are set exactly.
 void GradientDamageSolver::Impl::apply_platen_displacement(double uy) {
   TimerOutput::Scope phase(timer, "constraints");
