@@ -305,4 +305,16 @@ double gradient_length_squared(const DamageSettings& d, double spacing, double h
   return 5.0 * h * h / 36.0;
 }
 
+// Both texts as TOML documents, less the [fem] table for an SPH run, which never reads it; a
+// text that is not TOML (a scene built in code) is compared as text.
+bool same_run_scene(const std::string& stored, const Scene& s, bool fem) {
+  try {
+    toml::table run = toml::parse(stored), asked = toml::parse(s.text);
+    if (!fem) run.erase("fem"), asked.erase("fem");
+    return run == asked;
+  } catch (const toml::parse_error&) {
+    return stored == s.text;
+  }
+}
+
 }  // namespace crushband::scene

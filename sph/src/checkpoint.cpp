@@ -75,7 +75,7 @@ void Solver::read_checkpoint(const std::filesystem::path& file) {
 
 void Solver::restore_checkpoint(const std::filesystem::path& file) {
   io::Hdf5File h5(file, io::Hdf5File::Mode::read);
-  if (h5.read_attribute("/", "scene") != scene_.text)
+  if (!scene::same_run_scene(h5.read_attribute("/", "scene"), scene_, false))
     throw io::FormatError(file.string() + ": was written for another scene");
   const std::size_t n = std::size_t(p_.x.cols()), domain = std::size_t(p_.domain);
   auto read = [&](const std::string& name, std::size_t size) {

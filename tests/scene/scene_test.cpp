@@ -122,6 +122,28 @@ TEST(Scene, OverridesApplyBeforeValidationAndAreRecorded) {
   EXPECT_NE(error("name.x=1").find("not a table"), std::string::npos);
 }
 
+// A run's stored scene matches the scene asked for when the documents agree: layout, comments and
+// the override record do not count, and the SPH ignores [fem]; any other value does.
+TEST(Scene, AStoredSceneIsTheSameRunWhenItsDocumentAgreesForThatSolver) {
+  const fs::path file = fs::path(CRUSHBAND_SOURCE_DIR) / "cases" / "bentheim_notched.toml";
+  const Scene shipped = load_scene(file);
+  const Scene set = load_scene(file, std::vector<std::string>{"sph.delta=0.5e-3"});  // the shipped value
+  EXPECT_NE(set.text, shipped.text);
+  EXPECT_TRUE(same_run_scene(shipped.text, set, false));
+  EXPECT_TRUE(same_run_scene(shipped.text, set, true));
+  const Scene fem_mesh = load_scene(file, std::vector<std::string>{"fem.element_size=1e-3"});
+  EXPECT_TRUE(same_run_scene(shipped.text, fem_mesh, false));
+  EXPECT_FALSE(same_run_scene(shipped.text, fem_mesh, true));
+  const Scene spacing = load_scene(file, std::vector<std::string>{"sph.delta=0.4e-3", "sph.kh=1.875"});
+  EXPECT_FALSE(same_run_scene(shipped.text, spacing, false));
+  EXPECT_FALSE(same_run_scene(shipped.text, spacing, true));
+  EXPECT_FALSE(same_run_scene("[geometry\n", shipped, false));
+  Scene built_in_code = shipped;
+  built_in_code.text = "block of 18 x 38 particles";
+  EXPECT_TRUE(same_run_scene(built_in_code.text, built_in_code, false));
+  EXPECT_FALSE(same_run_scene(built_in_code.text + " changed", built_in_code, true));
+}
+
 // A scene too coarse to mean anything, or too large for the machine, is refused before any
 // solver allocates; the estimate is in the message. The limits bite at the values below.
 TEST(Scene, DiscretisationsBeyondTheLimitsAreRefusedWithTheirEstimate) {

@@ -44,7 +44,7 @@ bool run_finished(const fs::path& dir) {
 }
 
 RunState run_state(const fs::path& dir, const scene::Scene& s, bool fem) {
-  if (!fs::exists(dir / "scene.toml") || text_of(dir / "scene.toml") != s.text) return RunState::fresh;
+  if (!fs::exists(dir / "scene.toml") || !scene::same_run_scene(text_of(dir / "scene.toml"), s, fem)) return RunState::fresh;
   if (run_finished(dir)) return RunState::finished;
   return fs::exists(dir / (fem ? "checkpoint" : "checkpoint.h5")) ? RunState::resumable : RunState::fresh;
 }

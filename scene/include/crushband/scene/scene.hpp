@@ -119,6 +119,11 @@ inline constexpr double max_memory_fraction = 0.9;
 // validation; the stored text is then the resulting document, so every output records them.
 Scene load_scene(const std::filesystem::path& file, std::span<const std::string> overrides = {});
 
+// Whether the scene text stored with a run describes the run `s` asks of one solver: the same
+// document, whatever its layout and comments; an SPH run ignores [fem] (a change of FEM mesh or
+// integrator keeps the SPH runs of a study), the FEM reads [sph]'s spacing and scales.
+bool same_run_scene(const std::string& stored, const Scene& s, bool fem);
+
 // What [sph] output_interval divides into the run: final_strain, or the clamped plate's end_time.
 inline double run_extent(const Scene& s) { return s.geometry.plate ? s.loading.end_time : s.loading.final_strain; }
 
