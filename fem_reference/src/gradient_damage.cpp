@@ -612,8 +612,11 @@ GradientDamageSolver::Impl::PointResult GradientDamageSolver::Impl::evaluate_poi
   const double kappa_input = relaxed(nonlocal_field, n.kappa, slope);
   r.update = material::update(p, options, n, strain, kappa_input, true);
   r.dstress_dnonlocal = slope * r.update.dstress_dnonlocal;
-  // ε_eq of this iterate (of εᵖ_n+1 for the plastic driver: fully implicit, docs/model.md §5).
-  const material::DrivingStrain eq = material::equivalent_strain_after_update(p, options, n, r.update);
+  // ε_eq of this iterate: of εᵖ_n+1 for the plastic driver (fully implicit), or of εᵖ_n when
+  // fem.plastic_driver = "lagged", which takes the loop d → εᵖ → ε_eq out of the step (docs/model.md §5).
+  const material::DrivingStrain eq = settings.plastic_driver == scene::PlasticDriver::lagged
+                                         ? material::equivalent_strain_before_update(p, options, n, strain)
+                                         : material::equivalent_strain_after_update(p, options, n, r.update);
   r.source = eq.value;
   r.dsource_dstrain = eq.dstrain;
   r.dsource_dnonlocal = slope * eq.dnonlocal;

@@ -109,6 +109,8 @@ FemSettings read_fem(TableReader t, const Loading& loading) {
   f.dynamics = t.enumeration<FemDynamics>("dynamics", {{"quasi_static", FemDynamics::quasi_static},
                                                        {"implicit", FemDynamics::implicit}});
   f.spectral_radius = t.number("rho_infinity", Range::closed(0.0, 1.0), f.spectral_radius);
+  f.plastic_driver = t.enumeration<PlasticDriver>(
+      "plastic_driver", {{"implicit", PlasticDriver::implicit}, {"lagged", PlasticDriver::lagged}});
   if (f.dynamics == FemDynamics::implicit && f.control != PathControl::displacement)
     t.fail("control", f.control == PathControl::neck ? "\"neck\"" : "\"dissipation\"",
            "must be \"displacement\" with dynamics = \"implicit\" (the platen moves in time; the path controls are "

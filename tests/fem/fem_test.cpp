@@ -93,6 +93,32 @@ TEST(Fem, NewtonConvergesQuadraticallyInAPlasticStep) {
   EXPECT_GT(solver.measures().differential_stress, 0.0);
 }
 
+// fem.plastic_driver = "lagged" (docs/model.md §5): ε̄ of a step solves ε̄ − l²∇²ε̄ = ε_eq(εᵖ_n), a
+// source the step cannot change, so two steps from one committed state to different platen
+// displacements give one ε̄ field, to the Newton tolerance. The implicit driver's source is
+// εᵖ_n+1 of the iterate: there the two differ (by 26 % of ε̄ beside the notch tip, measured).
+TEST(Fem, TheLaggedPlasticDriverFeedsTheGradientEquationTheCommittedPlasticStrain) {
+  const double H = 38.1e-3;
+  // ε̄ beside the notch tip after 8 steps to u_y = −0.008 H and one more to `target`.
+  auto nonlocal_after = [&](scene::PlasticDriver driver, double target) {
+    scene::Scene s = fem_scene("bentheim", 18.4e-3, H, 2e-3, -250e6);
+    s.geometry.notch = scene::Notch{2e-3, 2e-3};
+    s.model.damage.model = scene::NonlocalModel::gradient;
+    s.fem->plastic_driver = driver;
+    GradientDamageSolver solver(s);
+    load(solver, -0.008 * H, 8);
+    const fem::NewtonReport r = solver.solve(target, 1.0);
+    EXPECT_TRUE(r.converged) << r.failure;
+    solver.commit();
+    return solver.nonlocal_strain_at(6e-3, 0.5 * H);
+  };
+  const double lagged = nonlocal_after(scene::PlasticDriver::lagged, -0.0082 * H);
+  EXPECT_GT(lagged, 1e-5);
+  EXPECT_NEAR(nonlocal_after(scene::PlasticDriver::lagged, -0.0086 * H), lagged, 1e-8 * lagged);
+  const double implicit = nonlocal_after(scene::PlasticDriver::implicit, -0.0082 * H);
+  EXPECT_GT(std::abs(nonlocal_after(scene::PlasticDriver::implicit, -0.0086 * H) - implicit), 1e-2 * implicit);
+}
+
 // The phase timer counts what the Newton loop does, exactly: per load step one assembly per
 // iteration and one more for the first residual, one factorisation and back-substitution per
 // iteration (convergence is tested before them), 9 point updates (QGauss(3)) per cell and assembly.

@@ -72,6 +72,7 @@ TEST(Scene, BadScenesAreRejectedWithTheKeyAndRange) {
   has(error_of(base + "[fem]\nelement_size = 1e-3\ninitial_step = 1e-3\nmin_step = 1e-2\n"), "fem.min_step");
   has(error_of(base + "[fem]\nelement_size = 1e-3\ndynamics = \"sideways\"\n"), "fem.dynamics");
   has(error_of(base + "[fem]\nelement_size = 1e-3\ndynamics = \"sideways\"\n"), "quasi_static");
+  has(error_of(base + "[fem]\nelement_size = 1e-3\nplastic_driver = \"staggered\"\n"), "fem.plastic_driver");
   has(error_of(base + "[fem]\nelement_size = 1e-3\ndynamics = \"implicit\"\nrho_infinity = -0.5\n"),
       "fem.rho_infinity' = -0.5: must be in [0, 1]");
   has(error_of(base + "[fem]\nelement_size = 1e-3\ndynamics = \"implicit\"\ncontrol = \"neck\"\n"), "fem.control");

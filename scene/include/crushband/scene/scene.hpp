@@ -52,8 +52,8 @@ struct Heterogeneity {
 // viscosity (docs/model.md §3): their platen's, or mirrored about it (Adami, Hu & Adams 2012).
 enum class DummyVelocity { platen, mirrored };
 
-// Which plastic strain drives damage (damage.driver = "plastic") in the SPH's explicit step
-// (docs/model.md §3): εᵖ_n of the step before, or εᵖ_n+1 predicted within the step.
+// Which plastic strain drives damage (damage.driver = "plastic") within a step (docs/model.md §3,
+// §5): εᵖ_n of the step before, or εᵖ_n+1 (the SPH predicts it at d_n, the FEM takes its iterate's).
 enum class PlasticDriver { lagged, implicit };
 
 struct SphSettings {
@@ -87,6 +87,7 @@ struct FemSettings {
   PathControl control = PathControl::displacement;  // how the path is followed once damage grows
   FemDynamics dynamics = FemDynamics::quasi_static;
   double spectral_radius = 0.8;  // ρ∞ of generalized-α, in [0, 1]: 1 keeps every frequency, 0 damps the highest at once
+  PlasticDriver plastic_driver = PlasticDriver::implicit;
 };
 
 struct OutputSettings {
