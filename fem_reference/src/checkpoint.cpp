@@ -94,8 +94,7 @@ RunProgress read_checkpoint(const std::filesystem::path& file, const scene::Scen
     boost::archive::binary_iarchive archive(bytes);
     archive >> text;
     if (!scene::same_run_scene(text, scene, true))
-      throw scene::InputError(file.string() + ": checkpoint written for another scene than " +
-                                      scene.file.string());
+      throw scene::InputError(file.string() + ": checkpoint written for another scene than " + scene.file.string());
     archive >> progress >> state;
     solver.restore_committed_state(state);
   } catch (const boost::archive::archive_exception& e) {

@@ -130,16 +130,15 @@ EndField end_field_of_run(const std::filesystem::path& run_dir) {
   f.x = std::move(data.at("x")), f.y = std::move(data.at("y"));
   f.damage = std::move(data.at("damage")), f.plastic_strain = std::move(data.at("eps_acc_p"));
   f.spacing = f.fem ? sc.fem->element_size : sc.sph->spacing;
+  f.height = sc.geometry.height;
+  f.kernel_radius = f.fem ? 0.0 : sc.sph->kh * sc.sph->spacing;
   return f;
 }
 
 std::vector<BandSection> band_widths_of_run(const std::filesystem::path& run_dir, std::span<const double> xs) {
   const EndField f = end_field_of_run(run_dir);
-  const scene::Scene sc = scene::load_scene(run_dir / "scene.toml");
-  if (!f.fem)
-    return band_widths_of_particles(f.x, f.y, f.plastic_strain, sc.sph->kh * f.spacing, f.spacing, sc.geometry.height,
-                                    xs);
-  const std::vector<double> s = line_points(f.spacing, sc.geometry.height);
+  if (!f.fem) return band_widths_of_particles(f.x, f.y, f.plastic_strain, f.kernel_radius, f.spacing, f.height, xs);
+  const std::vector<double> s = line_points(f.spacing, f.height);
   std::vector<BandSection> out;
   for (double x0 : xs) out.push_back(section(x0, s, sample_cells_on_vertical_line(f.x, f.y, f.plastic_strain, x0, s)));
   return out;

@@ -46,10 +46,11 @@ std::vector<BandSection> band_widths_of_run(const std::filesystem::path& run_dir
 
 // The fields at the end of a run of either solver, as band_pattern and conjugate_bands read them:
 // an SPH run's particles (final_particles.csv) at its spacing Δ, or an FEM run's cell averages
-// (final_cells.csv) at their centres, the element size as the spacing.
+// (final_cells.csv) at their centres, the element size as the spacing; with the specimen height
+// and the SPH kernel radius h = k_h Δ (0 for the FEM) that the width fits need.
 struct EndField {
   std::vector<double> x, y, damage, plastic_strain;
-  double spacing = 0.0;
+  double spacing = 0.0, height = 0.0, kernel_radius = 0.0;
   bool fem = false;
 };
 EndField end_field_of_run(const std::filesystem::path& run_dir);
