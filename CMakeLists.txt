@@ -40,6 +40,13 @@ endif()
 find_package(MPI REQUIRED COMPONENTS C)
 find_package(deal.II 9.4 REQUIRED HINTS /usr/share/cmake/deal.II)
 include(${DEAL_II_TARGET_CONFIG})  # the imported targets deal.ii / deal.ii.g with their dependencies
+# The deal.II of this build type, chosen here rather than by $<CONFIG>, so that the installed
+# package links a program to the deal.II the FEM library was compiled against, whatever its own type.
+if(CMAKE_BUILD_TYPE STREQUAL "Debug")
+  set(crushband_deal_ii ${DEAL_II_TARGET_DEBUG})
+else()
+  set(crushband_deal_ii ${DEAL_II_TARGET_RELEASE})
+endif()
 
 include(cmake/package.cmake)
 add_subdirectory(version)

@@ -10,11 +10,4 @@ add_library(crushband::fem_reference ALIAS fem_reference)
 crushband_package_library(fem_reference)
 target_include_directories(fem_reference SYSTEM PRIVATE ${DEAL_II_INCLUDE_DIRS})
 target_compile_definitions(fem_reference PRIVATE BOOST_NO_AUTO_PTR $<IF:$<CONFIG:Debug>,DEBUG,NDEBUG>)
-# The deal.II of this build type, chosen here rather than by $<CONFIG>, so that the installed
-# package links a program to the deal.II this library was compiled against, whatever its own type.
-if(CMAKE_BUILD_TYPE STREQUAL "Debug")
-  set(deal_ii ${DEAL_II_TARGET_DEBUG})
-else()
-  set(deal_ii ${DEAL_II_TARGET_RELEASE})
-endif()
-target_link_libraries(fem_reference PUBLIC scene io shared_material PRIVATE ${deal_ii})
+target_link_libraries(fem_reference PUBLIC scene io shared_material PRIVATE ${crushband_deal_ii})

@@ -70,6 +70,13 @@ crushband_test(fem_tests fem/fem_test.cpp fem/dynamics_test.cpp)
 target_link_libraries(fem_tests PRIVATE fem_reference)
 target_compile_definitions(fem_tests PRIVATE CRUSHBAND_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
+# The FEM's private UMFPACK wrapper, tested on a deal.II pattern (so with deal.II's headers).
+crushband_test(fem_factorisation_tests fem/tangent_factorisation_test.cpp)
+target_include_directories(fem_factorisation_tests SYSTEM PRIVATE ${DEAL_II_INCLUDE_DIRS})
+target_include_directories(fem_factorisation_tests PRIVATE ${PROJECT_SOURCE_DIR}/fem_reference/src)
+target_compile_definitions(fem_factorisation_tests PRIVATE BOOST_NO_AUTO_PTR $<IF:$<CONFIG:Debug>,DEBUG,NDEBUG>)
+target_link_libraries(fem_factorisation_tests PRIVATE fem_reference ${crushband_deal_ii})
+
 crushband_scene_script(long.default_scene default_scene_long.sh long 3600)
 crushband_scene_script(long.fem_scenes fem_scenes_long.sh long 43200)
 

@@ -1351,7 +1351,7 @@ std::string GradientDamageSolver::phase_table() const {
   char line[160];
   std::snprintf(line, sizeof line, "of assembly: material update %.3g s in %lu point updates (summed over threads)\n",
                 m.material_seconds, m.material_updates);
-  return m.timer_text.str() + line;
+  return m.timer_text.str() + line + m.factorisation.describe();
 }
 
 void GradientDamageSolver::timed(const std::string& phase, const std::function<void()>& work) const {

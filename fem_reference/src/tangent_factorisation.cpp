@@ -1,6 +1,7 @@
 #include "tangent_factorisation.hpp"
 
 #include <algorithm>
+#include <cstdio>
 #include <numeric>
 #include <stdexcept>
 #include <string>
@@ -9,7 +10,10 @@ namespace crushband::fem {
 
 using namespace dealii;
 
-TangentFactorisation::TangentFactorisation() { umfpack_dl_defaults(control.data()); }
+TangentFactorisation::TangentFactorisation() {
+  umfpack_dl_defaults(control.data());
+  control[UMFPACK_ORDERING] = UMFPACK_ORDERING_BEST;
+}
 
 TangentFactorisation::~TangentFactorisation() {
   free_numeric();
@@ -54,12 +58,12 @@ void TangentFactorisation::factorise(const SparseMatrix<double>& matrix) {
   if (first) {
     const auto n = SuiteSparse_long(matrix.m());
     const auto status = umfpack_dl_symbolic(n, n, row_start.data(), column.data(), value.data(), &symbolic,
-                                            control.data(), nullptr);
+                                            control.data(), info.data());
     if (status != UMFPACK_OK) throw std::runtime_error("umfpack_dl_symbolic returned status " + std::to_string(status));
   }
   free_numeric();
   const auto status =
-      umfpack_dl_numeric(row_start.data(), column.data(), value.data(), symbolic, &numeric, control.data(), nullptr);
+      umfpack_dl_numeric(row_start.data(), column.data(), value.data(), symbolic, &numeric, control.data(), info.data());
   if (status != UMFPACK_OK) {
     free_numeric();
     throw std::runtime_error(status == UMFPACK_WARNING_singular_matrix
@@ -73,6 +77,19 @@ void TangentFactorisation::solve(Vector<double>& x) const {
   const auto status = umfpack_dl_solve(UMFPACK_At, row_start.data(), column.data(), value.data(), x.begin(), b.begin(),
                                        numeric, control.data(), nullptr);
   if (status != UMFPACK_OK) throw std::runtime_error("umfpack_dl_solve returned status " + std::to_string(status));
+}
+
+std::string TangentFactorisation::describe() const {
+  if (!symbolic) return "";
+  const auto ordering = int(info[UMFPACK_ORDERING_USED]);
+  const char* name = ordering == UMFPACK_ORDERING_AMD       ? "AMD"
+                     : ordering == UMFPACK_ORDERING_METIS   ? "METIS"
+                     : ordering == UMFPACK_ORDERING_CHOLMOD ? "CHOLMOD"
+                                                            : "other";
+  char line[160];
+  std::snprintf(line, sizeof line, "factorisation: LU of %ld rows, %.4g entries in L+U, %.4g flops, %s ordering\n",
+                long(row_start.size()) - 1, info[UMFPACK_LNZ] + info[UMFPACK_UNZ], info[UMFPACK_FLOPS], name);
+  return line;
 }
 
 }  // namespace crushband::fem

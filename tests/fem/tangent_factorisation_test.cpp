@@ -1,0 +1,94 @@
+// TangentFactorisation (fem_reference/src): UMFPACK with the symbolic analysis kept for the run.
+// A finite-element pattern (Q2² × Q1, the FEM's element) with unsymmetric, diagonally dominant
+// values, so the exact solution is known and the system well conditioned (cond ≲ 10).
+#include <gtest/gtest.h>
+
+#include <deal.II/dofs/dof_handler.h>
+#include <deal.II/dofs/dof_renumbering.h>
+#include <deal.II/dofs/dof_tools.h>
+#include <deal.II/fe/fe_q.h>
+#include <deal.II/fe/fe_system.h>
+#include <deal.II/grid/grid_generator.h>
+#include <deal.II/grid/tria.h>
+#include <deal.II/lac/dynamic_sparsity_pattern.h>
+
+#include <cmath>
+#include <random>
+
+#include "tangent_factorisation.hpp"
+
+using namespace dealii;
+using crushband::fem::TangentFactorisation;
+
+namespace {
+
+struct FiniteElementPattern {
+  Triangulation<2> mesh;
+  FESystem<2> fe{FE_Q<2>(2), 2, FE_Q<2>(1), 1};
+  DoFHandler<2> dofs;
+  SparsityPattern pattern;
+  FiniteElementPattern() {
+    GridGenerator::subdivided_hyper_rectangle(mesh, {7, 14}, Point<2>(0, 0), Point<2>(7e-3, 14e-3));
+    dofs.reinit(mesh);
+    dofs.distribute_dofs(fe);
+    DoFRenumbering::Cuthill_McKee(dofs);
+    DynamicSparsityPattern dsp(dofs.n_dofs());
+    DoFTools::make_sparsity_pattern(dofs, dsp);
+    pattern.copy_from(dsp);
+  }
+};
+
+// Off-diagonal entries uniform in ±1, each diagonal entry twice its row's off-diagonal sum.
+void fill_diagonally_dominant(SparseMatrix<double>& a, std::mt19937& random) {
+  std::uniform_real_distribution<double> entry(-1.0, 1.0);
+  for (unsigned row = 0; row < a.m(); ++row) {
+    double off_diagonal = 0.0;
+    for (auto e = a.begin(row); e != a.end(row); ++e)
+      if (e->column() != row) e->value() = entry(random), off_diagonal += std::abs(e->value());
+    a.set(row, row, 2.0 * off_diagonal + 1.0);
+  }
+}
+
+// max |x − x_exact| after factorising a and solving a x = a x_exact.
+double solution_error(TangentFactorisation& lu, const SparseMatrix<double>& a, std::mt19937& random) {
+  std::uniform_real_distribution<double> entry(-1.0, 1.0);
+  Vector<double> exact(a.m()), x(a.m());
+  for (auto& v : exact) v = entry(random);
+  a.vmult(x, exact);
+  lu.factorise(a);
+  lu.solve(x);
+  x -= exact;
+  return x.linfty_norm();
+}
+
+}  // namespace
+
+// Solves to round-off (‖x − x_exact‖∞ < 1e-12 at cond ≲ 10), and again after new values on the
+// same pattern, which reuse the first call's symbolic analysis and its sorted entry positions.
+TEST(TangentFactorisation, SolvesAFiniteElementSystemAndItsRefactorisationWithNewValues) {
+  FiniteElementPattern fe;
+  SparseMatrix<double> a(fe.pattern);
+  std::mt19937 random(2026);
+  TangentFactorisation lu;
+  fill_diagonally_dominant(a, random);
+  EXPECT_LT(solution_error(lu, a, random), 1e-12);
+  fill_diagonally_dominant(a, random);
+  EXPECT_LT(solution_error(lu, a, random), 1e-12);
+  EXPECT_NE(lu.describe().find("LU of " + std::to_string(a.m()) + " rows"), std::string::npos) << lu.describe();
+}
+
+// A zero row is reported as singular, not solved.
+TEST(TangentFactorisation, ASingularMatrixThrowsNamingIt) {
+  FiniteElementPattern fe;
+  SparseMatrix<double> a(fe.pattern);
+  std::mt19937 random(7);
+  fill_diagonally_dominant(a, random);
+  for (auto e = a.begin(3); e != a.end(3); ++e) e->value() = 0.0;
+  TangentFactorisation lu;
+  try {
+    lu.factorise(a);
+    FAIL() << "a matrix with a zero row factorised";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("singular"), std::string::npos) << e.what();
+  }
+}
