@@ -265,8 +265,8 @@ struct BandwidthCommand {
 };
 
 void add_bandwidth(CLI::App& app, BandwidthCommand& c, CLI::App*& sub) {
-  sub = app.add_subcommand("bandwidth", "Gaussian FWHM of eps_acc^p across the band at the end of an SPH run");
-  sub->add_option("DIR", c.dir, "output directory of crushband run")->required();
+  sub = app.add_subcommand("bandwidth", "Gaussian FWHM of eps_acc^p across the band at the end of an SPH or FEM run");
+  sub->add_option("DIR", c.dir, "output directory of crushband run or crushband fem")->required();
   sub->add_option("--x", c.x, "x of the vertical sections [m] (default -6e-3 0 6e-3)")->check(in({}));
 }
 
@@ -275,7 +275,10 @@ int run_bandwidth(const BandwidthCommand& c) {
   int found = 0;
   for (const auto& b : verification::band_widths_of_run(c.dir, c.x)) {
     if (!b.fit.found) {
-      std::cout << "x = " << b.x * 1e3 << " mm: no plastic strain on this section\n";
+      std::cout << "x = " << b.x * 1e3 << " mm: "
+                << (b.fit.flat ? "no band: plastic strain all along this section (the fitted FWHM exceeds it)"
+                               : "no plastic strain on this section")
+                << "\n";
       continue;
     }
     std::cout << "x = " << b.x * 1e3 << " mm: FWHM " << b.fit.fwhm * 1e3 << " mm, centre y = " << b.fit.centre * 1e3

@@ -53,6 +53,7 @@ TEST(BandWidth, KernelSamplingOfABandAddsTheKernelVariance) {
 TEST(BandWidth, NoPeakNoBand) {
   const std::vector<double> s = {0.0, 1.0, 2.0, 3.0, 4.0}, f(5, 0.0);
   EXPECT_FALSE(fit_gaussian(s, f).found);
+  EXPECT_FALSE(fit_gaussian(s, f).flat);  // no plastic strain is not a crushed section
 }
 
 // A constant baseline (diffuse plastic strain around the band) widens the plain fit of docs/model.md §7;
@@ -82,6 +83,7 @@ TEST(BandWidth, AFlatProfileIsNoBand) {
     f.push_back(0.05 + 1e-4 * std::sin(300.0 * s.back()));
   }
   EXPECT_FALSE(fit_gaussian(s, f).found);
+  EXPECT_TRUE(fit_gaussian(s, f).flat);  // so `bandwidth` says "crushed all along", not "no plastic strain"
 }
 
 // An FEM run folder (the Bentheim scene at 1 mm elements and a final_cells.csv on their grid): a crushed

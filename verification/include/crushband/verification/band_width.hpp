@@ -13,6 +13,7 @@ struct GaussianFit {
   double baseline = 0.0;    // the constant c of a fit with a baseline
   double rms_misfit = 0.0;  // of the fit, relative to the amplitude
   bool found = false;       // false without a positive peak, or when the fitted FWHM exceeds the line (flat profile)
+  bool flat = false;        // plastic strain all along the line: a positive fit wider than the line, no band
 };
 
 // Least squares (Levenberg–Marquardt) from the sample maximum and its half-width; samples without
