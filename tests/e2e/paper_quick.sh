@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # End-to-end: `crushband verify paper` on a tiny quick tier (every paper run, coarsened with
 # --set to Δ = 1.5 mm and γ_a = 0.05 %): the plan lists each run once with the tier's settings,
-# the suite writes one scorecard row per scored quantity with its tier, the particle order of
+# the FEM reference of the scenes the tier has it for, the suite writes one scorecard row per
+# scored quantity with its tier and the FEM's value where it has one, the particle order of
 # both kernel-correction runs, the band-growth table and a figure sheet per run. No band forms at
 # this travel, so every measured row fails and reads "none" where nothing was measured: this
 # checks the plumbing; the measures have their own tests (BandAngles.*, ParticleOrder.*, ...).
@@ -16,13 +17,19 @@ cd "$out"
 
 "$exe" "${suite[@]}" --tier quick --plan quick.txt > plan.log
 "$exe" "${suite[@]}" --plan full.txt > plan.log
-runs=24  # 4 Δ + 5 l + 2 more θ + kernel correction + 3 Berea + 9 Tuffeau (the shipped Bentheim once)
+sph_runs=24  # 4 Δ + 5 l + 2 more θ + kernel correction + 3 Berea + 9 Tuffeau (the shipped Bentheim once)
+fem_runs=4 full_fem_runs=13  # quick: Bentheim and the 3 Berea at 1 mm; full: every shipped scene
+runs=$((sph_runs + fem_runs))
 [ "$(wc -l < quick.txt)" -eq $runs ] || fail "the quick plan has $(wc -l < quick.txt) runs, not $runs"
 [ "$(grep -o -- '--out [^ ]*' quick.txt | sort -u | wc -l)" -eq $runs ] || fail "a run is planned twice"
-[ "$(grep -c 'sph.C0=0.5' quick.txt)" -eq $runs ] && [ "$(grep -c 'sph.speed_scale=2000' quick.txt)" -eq $runs ] ||
+[ "$(grep -c 'sph.C0=0.5' quick.txt)" -eq $runs ] && [ "$(grep -c 'sph.speed_scale=2000' quick.txt)" -eq $sph_runs ] ||
   fail "the quick tier's settings are missing from a line: $(head -1 quick.txt)"
+[ "$(grep -c '^[^ ]* fem .*fem.element_size=1e-3' quick.txt)" -eq $fem_runs ] ||
+  fail "the quick plan's FEM runs: $(grep ' fem ' quick.txt)"
 ! grep -q 'sph.C0=0.5' full.txt || fail "the full tier carries the quick tier's time step"
-echo "ok: the plans list $runs runs, each once, with their tier's settings"
+[ "$(wc -l < full.txt)" -eq $((sph_runs + full_fem_runs)) ] && [ "$(grep -c '^[^ ]* fem ' full.txt)" -eq $full_fem_runs ] &&
+  ! grep -q 'fem.element_size' full.txt || fail "the full plan's FEM runs: $(grep ' fem ' full.txt)"
+echo "ok: the plans list $runs (quick) and $((sph_runs + full_fem_runs)) (full) runs, each once, with their tier's settings"
 
 "$exe" "${suite[@]}" --tier quick > suite.log 2>&1 || fail "the suite: $(tail -3 suite.log)"
 grep -q "solver runs: $runs, 0 found finished in the cache, $runs made in this process" suite.log ||
@@ -36,7 +43,13 @@ card=verify/paper/scorecard.csv rows=37
 grep -q '^Tuffeau -2.5 MPa: first band (1 % of particles crushed) at gamma_a \[%\],.*,1.09,none,,' $card ||
   fail "an onset that did not happen does not read none: $(grep 'first band' $card | head -1)"
 grep -q 'scorecard: 37 rows, ' suite.log || fail "no scorecard line in the summary"
-echo "ok: the scorecard has its $rows rows with the tier"
+# FEM values: the shipped Bentheim scene's width (Δ = 0.5 mm) and mode (θ = 0.88), 3 × 3 Berea
+fem_cells=$(python3 -c 'import csv, sys; print(sum(1 for r in csv.DictReader(open(sys.argv[1])) if r["FEM"]))' $card)
+[ "$fem_cells" -eq 11 ] || fail "$card has $fem_cells FEM values, not 11"
+berea_fem=$(python3 -c 'import csv, sys
+print([r["FEM"] for r in csv.DictReader(open(sys.argv[1])) if r["quantity"] == "Berea bands at sigma_c = -250 MPa"])' $card)
+[ "$berea_fem" = "['no band']" ] || fail "the Berea FEM bands at -250 MPa, 0.05 % travel: $berea_fem, not ['no band']"
+echo "ok: the scorecard has its $rows rows with the tier, and $fem_cells FEM values"
 
 order=verify/paper/particle_order.csv
 [ "$(wc -l < $order)" -eq 5 ] && grep -q '^bentheim_notched_kernel_correction,true,outside the band,' $order ||
@@ -44,9 +57,9 @@ order=verify/paper/particle_order.csv
 head -1 verify/paper/band_growth.csv | grep -q '^run_index,run,axial_strain_pct,crushed_fraction,fwhm_x-6_mm' ||
   fail "band_growth.csv: $(head -1 verify/paper/band_growth.csv)"
 for png in eps_acc_p damage curve; do
-  [ "$(find verify/paper/sheets -name "$png.png" | wc -l)" -eq $runs ] || fail "not every run has its $png sheet"
+  [ "$(find verify/paper/sheets -name "$png.png" | wc -l)" -eq $sph_runs ] || fail "not every SPH run has its $png sheet"
 done
-echo "ok: particle order, band growth and $runs figure sheets written"
+echo "ok: particle order, band growth and $sph_runs figure sheets written"
 
 rc=0; "$exe" verify kernel --tier quick > refused.log 2>&1 || rc=$?
 [ $rc -eq 2 ] && grep -q 'tiers are the paper suite' refused.log || fail "--tier on another suite: exit $rc, $(cat refused.log)"

@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <optional>
+#include <span>
 
 #include "crushband/io/csv.hpp"
 #include "crushband/io/gnuplot.hpp"
@@ -32,6 +34,21 @@ const std::vector<std::string> berea_confinements = {"150", "200", "250"};  // �
 const std::vector<std::string> tuffeau_scenes = {"1p0", "1p5", "2p5", "3p25", "4p0", "5p0", "6p0", "2p5_het1", "2p5_het3"};
 
 StudyCase shipped(const std::string& stem) { return {stem, stem + ".toml", {}}; }
+
+// The deal.II reference of every shipped scene at its [fem] mesh; the quick tier keeps Bentheim
+// and Berea, at 1 mm elements (a Tuffeau FEM run takes 20 to 70 min of one core at 2 mm).
+std::vector<StudyCase> fem_cases(const SuiteOptions& o) {
+  std::vector<std::string> stems = {"bentheim_notched"};
+  for (const std::string& c : berea_confinements) stems.push_back("berea_notched_" + c);
+  if (o.tier != "quick")
+    for (const std::string& s : tuffeau_scenes) stems.push_back("tuffeau_" + s);
+  std::vector<StudyCase> cases;
+  for (const std::string& stem : stems)
+    cases.push_back({stem + "_fem", stem + ".toml",
+                     o.tier == "quick" ? std::vector<std::string>{"fem.element_size=1e-3"} : std::vector<std::string>{},
+                     true});
+  return cases;
+}
 
 std::vector<StudyCase> theta_cases(const PaperFigures& paper) {
   std::vector<StudyCase> cases;
@@ -123,6 +140,7 @@ std::vector<StudyCase> paper_cases(const SuiteOptions& o) {
     all.insert(all.end(), list.begin(), list.end());
   for (const std::string& c : berea_confinements) all.push_back(shipped("berea_notched_" + c));
   for (const std::string& s : tuffeau_scenes) all.push_back(shipped("tuffeau_" + s));
+  for (const StudyCase& c : fem_cases(o)) all.push_back(c);
   std::vector<StudyCase> unique;  // the shipped Bentheim scene serves the Δ, θ and order rows
   for (const StudyCase& c : all)
     if (std::none_of(unique.begin(), unique.end(), [&](const StudyCase& u) { return u.tag == c.tag; })) unique.push_back(c);
@@ -136,32 +154,58 @@ using Results = std::map<std::string, CaseResult>;  // by tag
 struct Card {
   std::vector<ScoreRow> rows;
   std::string tier;
-  void add(std::string quantity, const PaperSource& source, ScoreValue paper, ScoreValue sph, ToleranceKind kind,
-           const std::string& made_by = "") {
-    rows.push_back(score({std::move(quantity), source, std::move(paper), std::move(sph), std::nullopt, kind,
+  void add(std::string quantity, const PaperSource& source, ScoreValue paper, ScoreValue sph,
+           std::optional<ScoreValue> fem, ToleranceKind kind, const std::string& made_by = "") {
+    rows.push_back(score({std::move(quantity), source, std::move(paper), std::move(sph), std::move(fem), kind,
                           made_by.empty() ? tier : made_by}));
   }
 };
+
+// The FEM run of a shipped scene, if the tier makes one.
+const CaseResult* fem_of(const Results& runs, const std::string& stem) {
+  const auto it = runs.find(stem + "_fem");
+  return it == runs.end() ? nullptr : &it->second;
+}
+
+// The pattern of an FEM run's end cells (their d at the centres, the element size as spacing).
+BandPattern fem_pattern(const CaseResult& r) {
+  const EndField f = end_field_of_run(r.dir);
+  return band_pattern(f.x, f.y, f.damage, f.spacing);
+}
+
+// A value of the FEM run, or an empty cell without one.
+template <class Measure>
+std::optional<ScoreValue> fem_value(const CaseResult* fem, Measure measure) {
+  if (!fem) return std::nullopt;
+  return ScoreValue(measure(*fem));
+}
 
 double mean_width_mm(const CaseResult& r) { return r.mean_width > 0.0 ? 1e3 * r.mean_width : NAN; }
 
 void score_bentheim(Card& card, const Results& runs, const PaperFigures& paper, const SuiteOptions& o) {
   const auto& res = paper.bentheim_resolution;
   const std::vector<StudyCase> resolution = resolution_cases(o), length = length_scale_cases(o);
+  // The FEM of the shipped scene fills the shipped scene's rows (Δ = 0.5 mm, θ = 0.88).
+  const CaseResult* fem = fem_of(runs, bentheim.tag);
+  const auto shipped_fem = [&](const StudyCase& c, auto measure) {
+    return c.tag == bentheim.tag ? fem_value(fem, measure) : std::nullopt;
+  };
   for (std::size_t k = 0; k < resolution.size(); ++k)
     card.add("Bentheim band width at delta = " + number(res.delta_mm[k], 3) + " mm, mean FWHM at x = -6/0/+6 mm [mm]",
-             res.source, res.band_width_mm[k], mean_width_mm(runs.at(resolution[k].tag)), ToleranceKind::band_width);
+             res.source, res.band_width_mm[k], mean_width_mm(runs.at(resolution[k].tag)),
+             shipped_fem(resolution[k], mean_width_mm), ToleranceKind::band_width);
   const auto& ls = paper.bentheim_length_scale;
   for (std::size_t k = 0; k < length.size(); ++k)
     card.add("Bentheim band width, gradient damage l = " + number(ls.l_over_delta[k], 3) + " delta [mm]", ls.source,
-             ls.band_width_mm[k], mean_width_mm(runs.at(length[k].tag)), ToleranceKind::band_width);
+             ls.band_width_mm[k], mean_width_mm(runs.at(length[k].tag)), std::nullopt, ToleranceKind::band_width);
   const auto& gi = paper.bentheim_grading_index;
   const std::vector<StudyCase> theta = theta_cases(paper);
   for (std::size_t k = 0; k < theta.size(); ++k) {
     const CaseResult& r = runs.at(theta[k].tag);
     const Particles p = final_specimen(r);
     card.add("Bentheim mode at theta = " + number(gi.theta[k], 3), gi.source, mode_category(gi.pattern[k]),
-             band_pattern(p.x, p.y, p.damage, spacing_of(r)).mode, ToleranceKind::mode);
+             band_pattern(p.x, p.y, p.damage, spacing_of(r)).mode,
+             shipped_fem(theta[k], [](const CaseResult& f) { return fem_pattern(f).mode; }), ToleranceKind::mode);
   }
 }
 
@@ -171,20 +215,41 @@ std::string bands_text(const ConjugateBands& c) {
   return c.bands.size() == 1 ? "single band" : "two bands, not conjugate";
 }
 
+// The Berea readings of an end field: the band angle to σ1 (the mean of a conjugate pair), the
+// bands, the neck.
+struct BereaReading {
+  double angle = NAN;
+  std::string bands, neck;
+};
+BereaReading berea_reading(std::span<const double> x, std::span<const double> y, std::span<const double> damage,
+                           double spacing) {
+  const ConjugateBands c = conjugate_bands(x, y, damage, spacing);
+  BereaReading r{c.bands.empty() ? NAN : std::abs(c.bands[0].angle_to_sigma1_deg), bands_text(c),
+                 c.neck_intact ? "intact" : "crushed"};
+  if (c.conjugate) r.angle = 0.5 * (r.angle + std::abs(c.bands[1].angle_to_sigma1_deg));
+  return r;
+}
+
 void score_berea(Card& card, const Results& runs, const PaperFigures& paper) {
   const auto& b = paper.berea_band_angles;
   for (std::size_t k = 0; k < berea_confinements.size(); ++k) {
-    const CaseResult& r = runs.at("berea_notched_" + berea_confinements[k]);
+    const std::string stem = "berea_notched_" + berea_confinements[k];
+    const CaseResult& r = runs.at(stem);
     const Particles p = final_specimen(r);
-    const ConjugateBands c = conjugate_bands(p.x, p.y, p.damage, spacing_of(r));
-    double angle = c.bands.empty() ? NAN : std::abs(c.bands[0].angle_to_sigma1_deg);
-    if (c.conjugate) angle = 0.5 * (angle + std::abs(c.bands[1].angle_to_sigma1_deg));
+    const BereaReading sph = berea_reading(p.x, p.y, p.damage, spacing_of(r));
+    std::optional<BereaReading> fem;
+    if (const CaseResult* f = fem_of(runs, stem)) {
+      const EndField e = end_field_of_run(f->dir);
+      fem = berea_reading(e.x, e.y, e.damage, e.spacing);
+    }
+    const auto of_fem = [&](auto field) { return fem ? std::optional<ScoreValue>((*fem).*field) : std::nullopt; };
     const std::string at = " at sigma_c = " + number(b.confining_MPa[k], 4) + " MPa";
     card.add("Berea band angle to sigma_1" + at + " (mean of a conjugate pair) [deg]", b.source,
-             b.angle_to_sigma1_deg[k], angle, ToleranceKind::angle);
-    card.add("Berea bands" + at, b.source, std::string("conjugate pair"), bands_text(c), ToleranceKind::mode);
-    card.add("Berea neck between the notches" + at, b.source, std::string("intact"),
-             std::string(c.neck_intact ? "intact" : "crushed"), ToleranceKind::mode);
+             b.angle_to_sigma1_deg[k], sph.angle, of_fem(&BereaReading::angle), ToleranceKind::angle);
+    card.add("Berea bands" + at, b.source, std::string("conjugate pair"), sph.bands, of_fem(&BereaReading::bands),
+             ToleranceKind::mode);
+    card.add("Berea neck between the notches" + at, b.source, std::string("intact"), sph.neck,
+             of_fem(&BereaReading::neck), ToleranceKind::mode);
   }
 }
 
@@ -220,23 +285,31 @@ void score_tuffeau(Card& card, const Results& runs, const PaperFigures& paper) {
     const CaseResult& r = runs.at("tuffeau_" + tuffeau_scenes[k]);
     const Particles p = final_specimen(r);
     card.add("Tuffeau mode at sigma_c = " + number(m.confining_MPa[k], 3) + " MPa", m.source, mode_category(m.mode[k]),
-             band_pattern(p.x, p.y, p.damage, spacing_of(r)).mode, ToleranceKind::mode);
+             band_pattern(p.x, p.y, p.damage, spacing_of(r)).mode,
+             fem_value(fem_of(runs, "tuffeau_" + tuffeau_scenes[k]), [](const CaseResult& f) { return fem_pattern(f).mode; }),
+             ToleranceKind::mode);
   }
+  // The FEM has no crushed fraction per output nor particle snapshots: no onset, no first-snapshot angle.
+  const CaseResult* low_fem = fem_of(runs, "tuffeau_2p5");
   const CaseResult &low = runs.at("tuffeau_2p5"), &high = runs.at("tuffeau_4p0");
   const auto& b2 = paper.tuffeau_bands_2p5;
   const Particles p = final_specimen(low);
   card.add("Tuffeau -2.5 MPa: first band (1 % of particles crushed) at gamma_a [%]", b2.source, b2.first_band_pct,
-           onset_pct(low), ToleranceKind::onset_strain);
+           onset_pct(low), std::nullopt, ToleranceKind::onset_strain);
   const BandPattern end = band_pattern(p.x, p.y, p.damage, spacing_of(low));
   card.add("Tuffeau -2.5 MPa: band angle from the horizontal at the end [deg]", b2.source, b2.band_angle_deg,
-           end.mode == "no band" ? NAN : std::abs(end.angle_deg), ToleranceKind::angle);
+           end.mode == "no band" ? NAN : std::abs(end.angle_deg), fem_value(low_fem, [](const CaseResult& f) {
+             const BandPattern b = fem_pattern(f);
+             return b.mode == "no band" ? NAN : std::abs(b.angle_deg);
+           }),
+           ToleranceKind::angle);
   card.add("Tuffeau -2.5 MPa: q minimum after the peak at gamma_a [%]", b2.source, b2.q_minimum_pct,
-           strain_of_minimum_after_peak(low), ToleranceKind::onset_strain);
+           strain_of_minimum_after_peak(low), fem_value(low_fem, strain_of_minimum_after_peak), ToleranceKind::onset_strain);
   const auto& b4 = paper.tuffeau_bands_4p0;
   card.add("Tuffeau -4 MPa: first band (1 % of particles crushed) at gamma_a [%]", b4.source, b4.first_band_pct,
-           onset_pct(high), ToleranceKind::onset_strain);
+           onset_pct(high), std::nullopt, ToleranceKind::onset_strain);
   card.add("Tuffeau -4 MPa: band angle from the horizontal at its first snapshot [deg]", b4.source,
-           b4.band_angle_initial_deg, first_band_angle(high), ToleranceKind::angle);
+           b4.band_angle_initial_deg, first_band_angle(high), std::nullopt, ToleranceKind::angle);
 }
 
 // The Tuffeau material point (cases/point/tuffeau_plane_strain.toml) along plane-strain compression
@@ -265,12 +338,13 @@ void score_bifurcation(Card& card, const PaperFigures& paper, const SuiteOptions
   const PointAngles low = tuffeau_point_angles(o, -2.5e6), high = tuffeau_point_angles(o, -4.0e6);
   const std::string point = "Tuffeau material point, beta of min det A/det Ae ", any = "material point (every tier)";
   card.add(point + "at -2.5 MPa before yield (first plastic step) [deg]", b.source, b.beta_2p5_before_yield_deg,
-           low.plastic, ToleranceKind::angle, any);
+           low.plastic, std::nullopt, ToleranceKind::angle, any);
   card.add(point + "at -2.5 MPa at yield (first damage growth) [deg]", b.source, b.beta_2p5_at_yield_deg, low.crushing,
+           std::nullopt, ToleranceKind::angle, any);
+  card.add(point + "at -2.5 MPa later (d = 0.5) [deg]", b.source, b.beta_2p5_later_deg, low.crushed, std::nullopt,
            ToleranceKind::angle, any);
-  card.add(point + "at -2.5 MPa later (d = 0.5) [deg]", b.source, b.beta_2p5_later_deg, low.crushed, ToleranceKind::angle, any);
   card.add(point + "at -4 MPa before yield (first plastic step) [deg]", b.source, b.beta_4p0_before_yield_deg,
-           high.plastic, ToleranceKind::angle, any);
+           high.plastic, std::nullopt, ToleranceKind::angle, any);
 }
 
 // ---- band growth, particle order, figure sheets ---------------------------------------------
@@ -475,9 +549,12 @@ SuiteReport paper_suite(const SuiteOptions& options) {
   }
   for (const fs::path& f : write_band_growth(dir, band_growth_runs(runs, paper, o), card.tier, o.figures)) r.files.push_back(f);
   if (o.figures)
-    for (const auto& [tag, run] : runs) r.files.push_back(write_sheet(dir, run, paper));
+    for (const auto& [tag, run] : runs)
+      if (!run.study.fem) r.files.push_back(write_sheet(dir, run, paper));
   r.lines = scorecard_lines(card.rows);
-  r.lines.push_back("FEM column empty: the FEM reference does not yet follow these scenes past the peak");
+  r.lines.push_back(options.tier == "quick"
+                        ? "FEM column: the deal.II reference of the Bentheim and Berea scenes at 1 mm elements"
+                        : "FEM column: the deal.II reference of every shipped scene at its [fem] mesh");
   r.lines.push_back("not scored: the second Tuffeau band at -2.5 MPa (1.11 %: snapshots are 0.2 % apart), the heterogeneous "
                     "runs (the paper gives no number; see their sheets)");
   r.lines.push_back("tier " + card.tier);
