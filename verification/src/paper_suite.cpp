@@ -519,8 +519,11 @@ std::vector<std::string> scorecard_lines(const std::vector<ScoreRow>& rows) {
   const auto text = [](const ScoreValue& v) {
     return std::holds_alternative<double>(v) ? number(std::get<double>(v), 4) : std::get<std::string>(v);
   };
+  const auto value = [&](const ScoreValue& v) { return text(v).empty() ? std::string("none") : text(v); };
   for (const ScoreRow& r : rows)
-    if (!r.pass) lines.push_back("fail: " + r.quantity + ": paper " + text(r.paper) + ", SPH " + (text(r.sph).empty() ? "none" : text(r.sph)));
+    if (!r.pass)
+      lines.push_back("fail: " + r.quantity + ": paper " + text(r.paper) + ", SPH " + value(r.sph) +
+                      (r.fem ? ", FEM " + value(*r.fem) : std::string()));
   return lines;
 }
 
