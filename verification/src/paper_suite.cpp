@@ -36,7 +36,7 @@ const std::vector<std::string> tuffeau_scenes = {"1p0", "1p5", "2p5", "3p25", "4
 StudyCase shipped(const std::string& stem) { return {stem, stem + ".toml", {}}; }
 
 // The deal.II reference of every shipped scene at its [fem] mesh; the quick tier keeps Bentheim
-// and Berea, at 1 mm elements (a Tuffeau FEM run takes 20 to 70 min of one core at 2 mm).
+// and Berea, at 1 mm elements (a Tuffeau FEM run takes 20 to 90 min of one core at 2 mm).
 std::vector<StudyCase> fem_cases(const SuiteOptions& o) {
   std::vector<std::string> stems = {"bentheim_notched"};
   for (const std::string& c : berea_confinements) stems.push_back("berea_notched_" + c);
