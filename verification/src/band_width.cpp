@@ -63,8 +63,9 @@ GaussianFit fit_gaussian(std::span<const double> s, std::span<const double> f, b
   fit.baseline = baseline ? p(3) : 0.0;
   fit.rms_misfit = std::sqrt(r.squaredNorm() / double(n)) / std::abs(fit.amplitude);
   // A "band" wider than the sampled line is a flat profile (the whole section crushed), not a band.
-  fit.flat = fit.fwhm >= std::abs(s.back() - s.front()) && fit.amplitude > 0.0;
-  fit.found = fit.fwhm < std::abs(s.back() - s.front()) && fit.amplitude > 0.0;
+  const bool wider_than_line = fit.fwhm >= std::abs(s.back() - s.front());
+  fit.flat = wider_than_line && fit.amplitude > 0.0;
+  fit.found = !wider_than_line && fit.amplitude > 0.0;
   return fit;
 }
 

@@ -5,7 +5,6 @@
 #include <cmath>
 #include <map>
 #include <optional>
-#include <span>
 
 #include "crushband/io/csv.hpp"
 #include "crushband/io/gnuplot.hpp"
@@ -109,13 +108,6 @@ Particles specimen(const Particles& all) {
   return p;
 }
 
-Particles final_specimen(const CaseResult& run) {
-  const auto t = io::read_csv(run.dir / "final_particles.csv");
-  Particles p;
-  p.x = t.at("x"), p.y = t.at("y"), p.plastic_strain = t.at("eps_acc_p"), p.damage = t.at("damage");
-  return p;
-}
-
 double spacing_of(const CaseResult& run) { return scene::load_scene(run.dir / "scene.toml").sph->spacing; }
 
 double crushed_fraction(const Particles& p) {
@@ -167,10 +159,17 @@ const CaseResult* fem_of(const Results& runs, const std::string& stem) {
   return it == runs.end() ? nullptr : &it->second;
 }
 
-// The pattern of an FEM run's end cells (their d at the centres, the element size as spacing).
-BandPattern fem_pattern(const CaseResult& r) {
+// The pattern at the end of a run of either solver: the SPH's specimen particles at Δ, or the
+// FEM's cells (d at their centres, the element size as spacing).
+BandPattern end_pattern(const CaseResult& r) {
   const EndField f = end_field_of_run(r.dir);
   return band_pattern(f.x, f.y, f.damage, f.spacing);
+}
+std::string end_mode(const CaseResult& r) { return end_pattern(r).mode; }
+// |β| of the end pattern's fullest strip; NaN without a band.
+double end_angle(const CaseResult& r) {
+  const BandPattern b = end_pattern(r);
+  return b.mode == "no band" ? NAN : std::abs(b.angle_deg);
 }
 
 // A value of the FEM run, or an empty cell without one.
@@ -201,11 +200,8 @@ void score_bentheim(Card& card, const Results& runs, const PaperFigures& paper, 
   const auto& gi = paper.bentheim_grading_index;
   const std::vector<StudyCase> theta = theta_cases(paper);
   for (std::size_t k = 0; k < theta.size(); ++k) {
-    const CaseResult& r = runs.at(theta[k].tag);
-    const Particles p = final_specimen(r);
     card.add("Bentheim mode at theta = " + number(gi.theta[k], 3), gi.source, mode_category(gi.pattern[k]),
-             band_pattern(p.x, p.y, p.damage, spacing_of(r)).mode,
-             shipped_fem(theta[k], [](const CaseResult& f) { return fem_pattern(f).mode; }), ToleranceKind::mode);
+             end_mode(runs.at(theta[k].tag)), shipped_fem(theta[k], end_mode), ToleranceKind::mode);
   }
 }
 
@@ -221,9 +217,9 @@ struct BereaReading {
   double angle = NAN;
   std::string bands, neck;
 };
-BereaReading berea_reading(std::span<const double> x, std::span<const double> y, std::span<const double> damage,
-                           double spacing) {
-  const ConjugateBands c = conjugate_bands(x, y, damage, spacing);
+BereaReading berea_reading(const CaseResult& run) {
+  const EndField f = end_field_of_run(run.dir);
+  const ConjugateBands c = conjugate_bands(f.x, f.y, f.damage, f.spacing);
   BereaReading r{c.bands.empty() ? NAN : std::abs(c.bands[0].angle_to_sigma1_deg), bands_text(c),
                  c.neck_intact ? "intact" : "crushed"};
   if (c.conjugate) r.angle = 0.5 * (r.angle + std::abs(c.bands[1].angle_to_sigma1_deg));
@@ -234,14 +230,9 @@ void score_berea(Card& card, const Results& runs, const PaperFigures& paper) {
   const auto& b = paper.berea_band_angles;
   for (std::size_t k = 0; k < berea_confinements.size(); ++k) {
     const std::string stem = "berea_notched_" + berea_confinements[k];
-    const CaseResult& r = runs.at(stem);
-    const Particles p = final_specimen(r);
-    const BereaReading sph = berea_reading(p.x, p.y, p.damage, spacing_of(r));
+    const BereaReading sph = berea_reading(runs.at(stem));
     std::optional<BereaReading> fem;
-    if (const CaseResult* f = fem_of(runs, stem)) {
-      const EndField e = end_field_of_run(f->dir);
-      fem = berea_reading(e.x, e.y, e.damage, e.spacing);
-    }
+    if (const CaseResult* f = fem_of(runs, stem)) fem = berea_reading(*f);
     const auto of_fem = [&](auto field) { return fem ? std::optional<ScoreValue>((*fem).*field) : std::nullopt; };
     const std::string at = " at sigma_c = " + number(b.confining_MPa[k], 4) + " MPa";
     card.add("Berea band angle to sigma_1" + at + " (mean of a conjugate pair) [deg]", b.source,
@@ -282,27 +273,18 @@ double onset_pct(const CaseResult& r) {
 void score_tuffeau(Card& card, const Results& runs, const PaperFigures& paper) {
   const auto& m = paper.tuffeau_modes;
   for (std::size_t k = 0; k < m.confining_MPa.size(); ++k) {
-    const CaseResult& r = runs.at("tuffeau_" + tuffeau_scenes[k]);
-    const Particles p = final_specimen(r);
+    const std::string stem = "tuffeau_" + tuffeau_scenes[k];
     card.add("Tuffeau mode at sigma_c = " + number(m.confining_MPa[k], 3) + " MPa", m.source, mode_category(m.mode[k]),
-             band_pattern(p.x, p.y, p.damage, spacing_of(r)).mode,
-             fem_value(fem_of(runs, "tuffeau_" + tuffeau_scenes[k]), [](const CaseResult& f) { return fem_pattern(f).mode; }),
-             ToleranceKind::mode);
+             end_mode(runs.at(stem)), fem_value(fem_of(runs, stem), end_mode), ToleranceKind::mode);
   }
   // The FEM has no crushed fraction per output nor particle snapshots: no onset, no first-snapshot angle.
   const CaseResult* low_fem = fem_of(runs, "tuffeau_2p5");
   const CaseResult &low = runs.at("tuffeau_2p5"), &high = runs.at("tuffeau_4p0");
   const auto& b2 = paper.tuffeau_bands_2p5;
-  const Particles p = final_specimen(low);
   card.add("Tuffeau -2.5 MPa: first band (1 % of particles crushed) at gamma_a [%]", b2.source, b2.first_band_pct,
            onset_pct(low), std::nullopt, ToleranceKind::onset_strain);
-  const BandPattern end = band_pattern(p.x, p.y, p.damage, spacing_of(low));
   card.add("Tuffeau -2.5 MPa: band angle from the horizontal at the end [deg]", b2.source, b2.band_angle_deg,
-           end.mode == "no band" ? NAN : std::abs(end.angle_deg), fem_value(low_fem, [](const CaseResult& f) {
-             const BandPattern b = fem_pattern(f);
-             return b.mode == "no band" ? NAN : std::abs(b.angle_deg);
-           }),
-           ToleranceKind::angle);
+           end_angle(low), fem_value(low_fem, end_angle), ToleranceKind::angle);
   card.add("Tuffeau -2.5 MPa: q minimum after the peak at gamma_a [%]", b2.source, b2.q_minimum_pct,
            strain_of_minimum_after_peak(low), fem_value(low_fem, strain_of_minimum_after_peak), ToleranceKind::onset_strain);
   const auto& b4 = paper.tuffeau_bands_4p0;
