@@ -125,7 +125,8 @@ int run_sph_run(const SphRunCommand& c, const Build& build) {
               << " specimen + " << r.particles - r.domain_particles << " platen particles, " << r.steps
               << " steps to gamma_a = " << 100.0 * r.final_strain << " %, " << r.wall_seconds << " s\n"
               << "peak q_d = " << r.peak_differential_stress * 1e-6 << " MPa at gamma_a = "
-              << 100.0 * r.strain_at_peak << " %; largest Ekin/Wext at an output " << r.max_quasi_static << "\n"
+              << 100.0 * r.strain_at_peak << " %; largest Ekin/Wext at an output " << r.max_quasi_static
+              << ", Ekin/(Wext + Wcp) " << r.max_ekin_over_work << "\n"
               << "wrote " << out.string() << "/{curve.csv, particles.h5, particles.xdmf, checkpoint.h5"
               << (figures ? ", force_strain.png, final_state.png, bands.png, each with its .pdf and .gp" : "")
               << "}\n";

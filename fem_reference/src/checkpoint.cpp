@@ -23,7 +23,7 @@ void serialize(Archive& a, crushband::fem::LoadPathState& s, const unsigned /*ve
 template <class Archive>
 void serialize(Archive& a, crushband::fem::RunProgress& p, const unsigned /*version*/) {
   a & p.path & p.next_output & p.outputs & p.peak_differential_stress & p.strain_at_peak & p.max_ekin_over_wext &
-      p.wall_seconds;
+      p.max_ekin_over_work & p.wall_seconds;
 }
 }  // namespace boost::serialization
 
@@ -31,7 +31,7 @@ namespace crushband::fem {
 
 namespace {
 
-const std::string magic = "crushband FEM checkpoint 2";
+const std::string magic = "crushband FEM checkpoint 3";
 
 std::uint32_t crc32_of(const std::string& bytes) {
   boost::crc_32_type crc;

@@ -16,6 +16,7 @@
 #include "crushband/io/run_summary.hpp"
 #include "crushband/io/gnuplot.hpp"
 #include "crushband/io/interrupt.hpp"
+#include "crushband/material/energy.hpp"
 
 namespace crushband::fem {
 
@@ -33,7 +34,7 @@ namespace {
 // growing through a snap-back, the platen displacement does not; so does the neck shortening).
 void adapt_after_step(LoadPathState& s, const NewtonReport& r, const GradientDamageSolver& solver,
                       const scene::FemSettings& f, double dissipated, double shortening_before) {
-  s.easy_steps = r.iterations <= 4 ? s.easy_steps + 1 : 0;
+  s.easy_steps = r.iterations <= easy_step_iterations ? s.easy_steps + 1 : 0;
   if (s.mode != scene::PathControl::displacement) {
     if (s.easy_steps >= 3) s.increment *= 1.5, s.easy_steps = 0;
     return;
@@ -163,7 +164,7 @@ void write_figures(const std::filesystem::path& dir, const scene::Scene& scene, 
 const std::vector<std::string> curve_columns = {
     "step",        "axial_strain", "axial_force", "axial_stress",      "differential_stress", "von_mises_q",
     "bottom_force", "face_force",  "max_damage",  "newton_iterations", "load_step", "kinetic_energy",
-    "external_work", "ekin_over_wext", "time"};
+    "external_work", "confinement_work", "ekin_over_wext", "ekin_over_work", "time"};
 
 void write_final_outputs(const scene::Scene& scene, const GradientDamageSolver& solver, const RunOptions& o) {
   solver.timed("output", [&] {
@@ -190,6 +191,7 @@ RunSummary summary_of(const GradientDamageSolver& solver, const RunProgress& p, 
   summary.peak_differential_stress = p.peak_differential_stress;
   summary.strain_at_peak = p.strain_at_peak;
   summary.max_ekin_over_wext = p.max_ekin_over_wext;
+  summary.max_ekin_over_work = p.max_ekin_over_work;
   summary.final_strain = p.path.strain;
   summary.wall_seconds = p.wall_seconds;
   summary.phases = solver.phase_times();
@@ -201,11 +203,14 @@ RunSummary summary_of(const GradientDamageSolver& solver, const RunProgress& p, 
 void record_curve_row(io::CsvWriter& curve, const GradientDamageSolver& solver, RunProgress& p, int iterations,
                       double load_step) {
   const Measures m = solver.measures();
-  const double ekin_over_wext = m.external_work > 0.0 ? m.kinetic_energy / m.external_work : 0.0;
+  const double ekin_over_wext = material::kinetic_over_work(m.kinetic_energy, m.external_work);
+  const double ekin_over_work =
+      material::kinetic_over_work(m.kinetic_energy, m.external_work + m.confinement_plastic_work);
   curve.row({double(p.path.steps), m.axial_strain, m.axial_force, m.axial_stress, m.differential_stress, m.von_mises,
              m.bottom_force, m.face_force, m.max_damage, double(iterations), load_step, m.kinetic_energy,
-             m.external_work, ekin_over_wext, m.time});
+             m.external_work, m.confinement_plastic_work, ekin_over_wext, ekin_over_work, m.time});
   p.max_ekin_over_wext = std::max(p.max_ekin_over_wext, ekin_over_wext);
+  p.max_ekin_over_work = std::max(p.max_ekin_over_work, ekin_over_work);
   if (m.differential_stress > p.peak_differential_stress) {
     p.peak_differential_stress = m.differential_stress;
     p.strain_at_peak = m.axial_strain;
@@ -285,6 +290,7 @@ io::RunRecord record_of(io::RunRecord r, const RunSummary& s) {
   r.final_strain = s.final_strain;
   r.peak_differential_stress = s.peak_differential_stress, r.strain_at_peak = s.strain_at_peak;
   r.max_ekin_over_wext = s.max_ekin_over_wext;
+  r.max_ekin_over_work = s.max_ekin_over_work;
   return r;
 }
 

@@ -40,6 +40,7 @@ void write_text_file(const std::filesystem::path& file, const std::string& text)
 void write_run_record(const std::filesystem::path& file, const RunRecord& record) {
   nlohmann::ordered_json j;
   for_each_field(record, [&](const char* key, const auto& value) { j[key] = value; });
+  j["max_ekin_over_work"] = record.max_ekin_over_work;
   for (const auto& [phase, seconds] : record.phase_seconds) j["phase_seconds"][phase] = seconds;
   write_text_file(file, j.dump(2) + "\n");
 }
@@ -78,6 +79,8 @@ RunRecord read_run_record(const std::filesystem::path& file) {
   try {
     const nlohmann::ordered_json j = nlohmann::ordered_json::parse(in);  // phase_seconds in the run's order
     for_each_field(r, [&](const char* key, auto& value) { j.at(key).get_to(value); });
+    if (j.contains("max_ekin_over_work") && !j.at("max_ekin_over_work").is_null())
+      j.at("max_ekin_over_work").get_to(r.max_ekin_over_work);
     if (j.contains("phase_seconds"))
       for (const auto& [phase, seconds] : j.at("phase_seconds").items())
         r.phase_seconds.emplace_back(phase, seconds.get<double>());

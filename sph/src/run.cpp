@@ -26,7 +26,8 @@ namespace {
 
 const std::vector<std::string> specimen_curve_columns = {
     "step", "time", "axial_strain", "axial_force", "axial_stress", "differential_stress", "von_mises_q",
-    "bottom_force", "kinetic_energy", "external_work", "ekin_over_wext", "max_damage", "crushed_fraction"};
+    "bottom_force", "kinetic_energy", "external_work", "confinement_work", "ekin_over_wext", "ekin_over_work",
+    "max_damage", "crushed_fraction"};
 // The clamped plate has no platen: its curve is the tip's deflection and the energies.
 const std::vector<std::string> plate_curve_columns = {"step",           "time",           "tip_deflection",
                                                       "kinetic_energy", "elastic_energy", "viscous_work"};
@@ -39,8 +40,8 @@ std::vector<double> curve_row(const Solver& s, const Measures& m) {
   if (s.scene().geometry.plate)
     return {double(s.step_count()), s.time(), m.tip_deflection, m.kinetic_energy, m.elastic_energy, m.viscous_work};
   return {double(s.step_count()), s.time(), m.axial_strain, m.axial_force, m.axial_stress, m.differential_stress,
-          m.von_mises, m.bottom_force, m.kinetic_energy, m.external_work, m.quasi_static, m.max_damage,
-          m.crushed_fraction};
+          m.von_mises, m.bottom_force, m.kinetic_energy, m.external_work, m.confinement_plastic_work, m.quasi_static,
+          m.ekin_over_work, m.max_damage, m.crushed_fraction};
 }
 
 // The fields of a snapshot, in reusable buffers (one per field, particle-major).
@@ -218,8 +219,8 @@ class ProgressLine {
     const double rate = double(done) / std::chrono::duration<double>(last_ - start_).count();
     const Measures m = s.measures();
     char line[200];
-    std::snprintf(line, sizeof line, "step %ld/%ld  γ_a %.4f %%  F %.4g N/m  Ekin/Wext %.2e  remaining %s", done,
-                  planned_, 100.0 * m.axial_strain, m.axial_force, m.quasi_static,
+    std::snprintf(line, sizeof line, "step %ld/%ld  γ_a %.4f %%  F %.4g N/m  Ekin/W %.2e  remaining %s", done,
+                  planned_, 100.0 * m.axial_strain, m.axial_force, m.ekin_over_work,
                   duration(double(planned_ - done) / rate).c_str());
     std::cerr << (terminal_ ? "\r" : "") << line << (terminal_ ? "   " : "\n") << std::flush;
   }
@@ -228,13 +229,15 @@ class ProgressLine {
   clock::time_point start_ = clock::now(), last_ = start_;
 };
 
-// The peak and the largest E_kin/W_ext of the rows a resumed run keeps.
+// The peak and the largest kinetic ratios of the rows a resumed run keeps.
 void summarise_kept_curve(const std::filesystem::path& curve_csv, RunSummary& summary) {
   const auto t = io::read_csv(curve_csv);
-  const auto &strain = t.at("axial_strain"), &q = t.at("differential_stress"), &quasi = t.at("ekin_over_wext");
+  const auto &strain = t.at("axial_strain"), &q = t.at("differential_stress"), &quasi = t.at("ekin_over_wext"),
+             &over_work = t.at("ekin_over_work");
   for (std::size_t k = 0; k < q.size(); ++k) {
     if (q[k] > summary.peak_differential_stress) summary.peak_differential_stress = q[k], summary.strain_at_peak = strain[k];
     summary.max_quasi_static = std::max(summary.max_quasi_static, quasi[k]);
+    summary.max_ekin_over_work = std::max(summary.max_ekin_over_work, over_work[k]);
   }
 }
 
@@ -276,6 +279,7 @@ class RunOutputs {
         summary.strain_at_peak = m.axial_strain;
       }
       summary.max_quasi_static = std::max(summary.max_quasi_static, m.quasi_static);
+      summary.max_ekin_over_work = std::max(summary.max_ekin_over_work, m.ekin_over_work);
     }
     if (snapshot && solver.step_count() != last_snapshot_) {
       fields_.write(snapshots_, solver);
@@ -351,6 +355,7 @@ io::RunRecord record_of(io::RunRecord r, const RunSummary& s) {
   r.final_strain = s.final_strain;
   r.peak_differential_stress = s.peak_differential_stress, r.strain_at_peak = s.strain_at_peak;
   r.max_ekin_over_wext = s.max_quasi_static;
+  r.max_ekin_over_work = s.max_ekin_over_work;
   for (const PhaseTime& phase : s.phases) r.phase_seconds.emplace_back(phase.name, phase.seconds);
   return r;
 }

@@ -488,7 +488,8 @@ Measures Solver::measures() const {
   m.plastic_dissipation = plastic_dissipation_;
   m.damage_dissipation = damage_dissipation_;
   m.confinement_plastic_work = confinement_plastic_work_;
-  m.quasi_static = external_work_ > 0.0 ? kinetic / external_work_ : 0.0;
+  m.quasi_static = material::kinetic_over_work(kinetic, external_work_);
+  m.ekin_over_work = material::kinetic_over_work(kinetic, external_work_ + confinement_plastic_work_);
   return m;
 }
 

@@ -2,7 +2,8 @@
 # End-to-end: `crushband fem` on a coarse, short version of the default scene writes the curve,
 # the VTU series with its pvd index, the cell table and the figures (PNG + PDF, redrawn by their
 # scripts from another folder); the curve's elastic rows have a modulus within the plane-strain
-# bounds of the notched specimen (check_fem_curve.py); bad [fem] values exit 2.
+# bounds of the notched specimen (check_fem_curve.py); the kinetic ratios of a crushing run are
+# those of its energies (check_kinetic_ratios.py); bad [fem] values exit 2.
 set -euo pipefail
 exe=$1 cases=$2 out=$(mktemp -d) here=$(dirname "$0")
 trap 'rm -rf "$out"' EXIT
@@ -24,6 +25,11 @@ rows=$(($(wc -l < "$out/fem/curve.csv") - 1))
 python3 "$here/check_fem_curve.py" "$out/coarse.toml" "$out/fem"
 grep -q 'Name="eps_acc_p"' "$out/fem/solution_0.vtu" || { echo "no eps_acc_p in the VTU"; exit 1; }
 echo "ok: fem run ($(grep finished "$out/fem.log"))"
+# Tuffeau on the cap (−4 MPa), 7 mm, through its crushing snap: the confinement's work on the
+# compaction drives the collapse, so E_kin passes W_ext but not W_ext + W_cp.
+"$exe" fem "$cases/tuffeau_4p0.toml" --out "$out/cap" --no-figures --set fem.element_size=7e-3 \
+  --set loading.final_strain=0.008 > "$out/cap.log" 2>&1 || { cat "$out/cap.log"; exit 1; }
+python3 "$here/check_kinetic_ratios.py" "$out/cap/curve.csv" --confinement-drives
 sed -e 's/^degree_displacement = 2/degree_displacement = 7/' "$cases/bentheim_notched.toml" > "$out/bad_fem.toml"
 set +e
 msg=$("$exe" fem "$out/bad_fem.toml" --out "$out/bad" 2>&1)

@@ -14,12 +14,12 @@ for scene in "$cases"/*.toml; do
 done
 python3 - "$out" <<'PY'
 import json, pathlib, sys
-print("| scene | status | gamma_a reached | dofs | steps | wall [s] | peak q_d [MPa] | at gamma_a | max Ekin/Wext |")
-print("|---|---|---|---|---|---|---|---|---|")
+print("| scene | status | gamma_a reached | dofs | steps | wall [s] | peak q_d [MPa] | at gamma_a | max Ekin/Wext | max Ekin/(Wext+Wcp) |")
+print("|---|---|---|---|---|---|---|---|---|---|")
 for summary in sorted(pathlib.Path(sys.argv[1]).glob("*/summary.json")):
     s = json.loads(summary.read_text())
     print(f"| {s['scene_name']} | {s['status']} {s['reason']} | {100 * s['final_strain']:.3f} % | {s['size']} | "
           f"{s['steps']} | {s['wall_seconds']:.0f} | {s['peak_differential_stress_Pa'] / 1e6:.3f} | "
-          f"{100 * s['strain_at_peak']:.3f} % | {s['max_ekin_over_wext']:.3g} |")
+          f"{100 * s['strain_at_peak']:.3f} % | {s['max_ekin_over_wext']:.3g} | {s['max_ekin_over_work']:.3g} |")
 PY
 exit $failed

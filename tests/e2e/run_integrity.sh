@@ -26,7 +26,7 @@ expect() {
 status_of() { sed -n 's/.*"status": "\(.*\)".*/\1/p' "$1/summary.json"; }
 # Every row whole (13 finite numbers) and the steps strictly increasing.
 curve_sound() {
-  awk -F, 'NR > 1 { if (NF != 13 || (NR > 2 && $1 + 0 <= last)) exit 1; for (i = 1; i <= NF; ++i) if ($i !~ /^-?[0-9.e+-]+$/) exit 1;
+  awk -F, 'NR > 1 { if (NF != 15 || (NR > 2 && $1 + 0 <= last)) exit 1; for (i = 1; i <= NF; ++i) if ($i !~ /^-?[0-9.e+-]+$/) exit 1;
            last = $1 + 0 }' "$1/curve.csv"
 }
 

@@ -7,7 +7,7 @@
 set -euo pipefail
 exe=$1 cases=$2 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
-specimen_header="step,time,axial_strain,axial_force,axial_stress,differential_stress,von_mises_q,bottom_force,kinetic_energy,external_work,ekin_over_wext,max_damage,crushed_fraction"
+specimen_header="step,time,axial_strain,axial_force,axial_stress,differential_stress,von_mises_q,bottom_force,kinetic_energy,external_work,confinement_work,ekin_over_wext,ekin_over_work,max_damage,crushed_fraction"
 plate_header="step,time,tip_deflection,kinetic_energy,elastic_energy,viscous_work"
 for f in "$cases"/*.toml; do
   name=$(basename "$f" .toml)
@@ -20,6 +20,7 @@ for f in "$cases"/*.toml; do
   [ "$(head -1 "$out/$name/curve.csv")" = "$header" ] || { echo "$name: bad curve header"; exit 1; }
   [ "$(tail -1 "$out/$name/curve.csv" | cut -d, -f1)" = 40 ] || { echo "$name: curve does not end at step 40"; exit 1; }
   if grep -qiE "nan|inf" "$out/$name/curve.csv"; then echo "$name: non-finite values"; exit 1; fi
+  [ "$header" = "$specimen_header" ] && python3 "$(dirname "$0")/check_kinetic_ratios.py" "$out/$name/curve.csv" > /dev/null
   grep -q 'Format="HDF">particles.h5:/snapshots/step_000000040/stress' "$out/$name/particles.xdmf" \
     || { echo "$name: no final snapshot in the XDMF"; exit 1; }
   [ -s "$out/$name/checkpoint.h5" ] || { echo "$name: no checkpoint"; exit 1; }

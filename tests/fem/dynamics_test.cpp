@@ -123,10 +123,11 @@ TEST(FemDynamics, EnergyBalanceHoldsThroughYield) {
 
 // The shipped Tuffeau −4 MPa scene (cap side), where the quasi-static Newton has no solution at
 // the onset of crushing (docs/model.md §5), in implicit dynamics on a 7 mm mesh: it passes the snap
-// (the whole specimen crushes, d → 1, E_kin/W_ext above 0.1) and reaches γ_a = 1 % within 400 time
-// steps. The budget is the predictor's: with u_n+1 = u_n + Δt v_n + ½Δt² a_n the run takes 211 steps
-// to 1 %; with the quasi-static predictor (platen increment spread linearly over the height, the
-// motion forgotten) it took 669, the time step stuck near 3e-6 of γ_a after the snap.
+// (the whole specimen crushes, d → 1, E_kin/W_ext above 0.1) and reaches γ_a = 1 % within 180 time
+// steps. The budget is the predictor's and the step control's: with u_n+1 = u_n + Δt v_n + ½Δt² a_n
+// the run takes 157 steps to 1 % (211 while only steps of ≤ 4 Newton iterations counted as easy);
+// with the quasi-static predictor (platen increment spread linearly over the height, the motion
+// forgotten) it took 669 (with ≤ 4), the time step stuck near 3e-6 of γ_a after the snap.
 TEST(FemDynamics, TuffeauOnTheCapPassesTheCrushingSnapToOnePercent) {
   const std::vector<std::string> overrides{"fem.dynamics=\"implicit\"", "fem.element_size=7e-3"};
   const scene::Scene s = scene::load_scene(CRUSHBAND_SOURCE_DIR "/cases/tuffeau_4p0.toml", overrides);
@@ -138,7 +139,7 @@ TEST(FemDynamics, TuffeauOnTheCapPassesTheCrushingSnapToOnePercent) {
         const fem::Measures m = solver.measures();
         max_damage = std::max(max_damage, m.max_damage);
         if (m.external_work > 0.0) max_kinetic_ratio = std::max(max_kinetic_ratio, m.kinetic_energy / m.external_work);
-        return state.steps < 400;
+        return state.steps < 180;
       });
   EXPECT_TRUE(r.completed) << r.diagnostic << " at gamma_a = " << state.strain << " after " << state.steps
                            << " steps";

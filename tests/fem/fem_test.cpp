@@ -457,6 +457,19 @@ TEST(Fem, StepDissipationIsZeroInElasticStepsAndPositiveInPlasticOnes) {
   EXPECT_GT(dissipated, 0.0);
 }
 
+// The first pair of a Newton's relative residuals (r_k, r_k+1), from the first correction on, that
+// is not quadratic near the solution: r_k ≤ 1e-2 and r_k+1 above both 10 r_k² and the rounding
+// floor 1e-9 (the iterations end near 1e-10); "" when there is none. A larger step may take more
+// iterations before r_k is that small: the count is the step control's, the rate is the tangent's.
+namespace {
+std::string first_pair_not_quadratic(const std::vector<double>& residuals) {
+  for (std::size_t k = 1; k + 1 < residuals.size(); ++k)
+    if (residuals[k] <= 1e-2 && residuals[k + 1] > std::max(10.0 * residuals[k] * residuals[k], 1e-9))
+      return std::to_string(residuals[k]) + " -> " + std::to_string(residuals[k + 1]);
+  return "";
+}
+}  // namespace
+
 // Peerlings' bar with exponential softening (a = 0.99, b = 1000): once damage grows, the
 // dissipation control (bordered Newton on the energy each step dissipates) follows the bar past
 // its peak with quadratic convergence, down to the target of 20 % of the peak force with no
@@ -474,6 +487,7 @@ TEST(Fem, DissipationControlFollowsThePeerlingsBarPastItsPeak) {
     GradientDamageSolver solver(s, {.stiffness_scale = weak, .mesh_distortion = 0.0});
     double peak = 0.0, lowest_after_peak = INFINITY;
     int most_iterations_past_peak = 0;
+    std::string not_quadratic;  // the first residual pair past the peak that is not
     fem::LoadPathState state = fem::load_path_start(solver, s);
     const fem::LoadPathResult path = fem::follow_load_path(solver, s, -3e-4, state, [&](const fem::NewtonReport& r, double, double) {
       const double force = solver.measures().axial_force;
@@ -481,6 +495,7 @@ TEST(Fem, DissipationControlFollowsThePeerlingsBarPastItsPeak) {
       else {
         lowest_after_peak = std::min(lowest_after_peak, force);
         most_iterations_past_peak = std::max(most_iterations_past_peak, r.iterations);
+        if (not_quadratic.empty()) not_quadratic = first_pair_not_quadratic(r.residuals);
       }
       return force > 0.2 * peak;
     });
@@ -488,6 +503,7 @@ TEST(Fem, DissipationControlFollowsThePeerlingsBarPastItsPeak) {
                 control == scene::PathControl::dissipation ? "dissipation" : "displacement", peak, lowest_after_peak,
                 most_iterations_past_peak, state.steps, path.diagnostic.c_str());
     EXPECT_EQ(path.diagnostic, "") << (control == scene::PathControl::dissipation ? "dissipation" : "displacement");
+    if (control == scene::PathControl::dissipation) EXPECT_EQ(not_quadratic, "");
     return std::tuple{peak, lowest_after_peak, most_iterations_past_peak};
   };
   const auto [peak_u, low_u, its_u] = run(scene::PathControl::displacement);
@@ -495,8 +511,7 @@ TEST(Fem, DissipationControlFollowsThePeerlingsBarPastItsPeak) {
   EXPECT_NEAR(peak_d / peak_u, 1.0, 1e-3);
   EXPECT_LE(low_d, 0.2 * peak_d);  // the path reached its target on the softening branch
   EXPECT_LE(low_u, 0.2 * peak_u);
-  EXPECT_LE(its_d, 8);
-  (void)its_u;
+  std::printf("most Newton iterations of a step past the peak: %d (displacement), %d (dissipation)\n", its_u, its_d);
 }
 
 namespace {

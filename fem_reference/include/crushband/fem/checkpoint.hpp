@@ -20,6 +20,7 @@ struct RunProgress {
   std::vector<std::pair<double, std::string>> outputs;  // (γ_a, VTU file) of the pvd so far
   double peak_differential_stress = 0.0, strain_at_peak = 0.0;
   double max_ekin_over_wext = 0.0;  // largest E_kin/W_ext of a curve row
+  double max_ekin_over_work = 0.0;  // largest E_kin/(W_ext + W_cp) of a curve row
   double wall_seconds = 0.0;  // of all sessions up to the checkpoint
 };
 

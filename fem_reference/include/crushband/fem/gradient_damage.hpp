@@ -134,7 +134,7 @@ struct LoadPathState {
   // increment per step (released energy or neck shortening).
   scene::PathControl mode = scene::PathControl::displacement;
   double increment = 0.0, first_increment = 0.0;
-  int easy_steps = 0;  // consecutive steps of ≤ 4 Newton iterations
+  int easy_steps = 0;  // consecutive steps of at most easy_step_iterations Newton iterations
   long steps = 0, newton_iterations = 0, cuts = 0;
 };
 
@@ -146,9 +146,14 @@ struct LoadPathResult {
   std::string diagnostic;  // why it stopped short
 };
 
+// A converged step this cheap counts as easy. After a Tuffeau crushing snap Newton takes 5–7
+// iterations at any step from 6e-7 to 3e-5 of γ_a (measured at 1 and 2 mm), so a threshold of 4
+// never grew the step again; 8 is a third of the default [fem] max_iterations = 25.
+inline constexpr int easy_step_iterations = 8;
+
 // Drives the top platen from `state` to γ_a = target (negative: tension) in load steps of [fem]
 // initial_step, halved on a Newton failure down to min_step, grown by 1.5 after three easy steps
-// (≤ 4 iterations), updating `state` step by step. on_step(report, γ_a, Δγ_a) runs after every
+// (≤ easy_step_iterations), updating `state` step by step. on_step(report, γ_a, Δγ_a) runs after every
 // converged step, with `state` ready for the next one; returning false stops the path there
 // (Ctrl-C).
 LoadPathResult follow_load_path(GradientDamageSolver& solver, const scene::Scene& scene, double target,
@@ -175,7 +180,7 @@ struct RunSummary {
   long steps = 0, newton_iterations = 0, cuts = 0;
   double wall_seconds = 0.0, final_strain = 0.0;
   double peak_differential_stress = 0.0, strain_at_peak = 0.0;
-  double max_ekin_over_wext = 0.0;
+  double max_ekin_over_wext = 0.0, max_ekin_over_work = 0.0;  // largest E_kin/W_ext, E_kin/(W_ext + W_cp)
   bool stopped = false;      // at the minimum load step
   // Ctrl-C or SIGTERM (signal_number): the curve, a last VTU and the checkpoint are written.
   bool interrupted = false;

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <exception>
 #include <filesystem>
+#include <limits>
 #include <string>
 #include <utility>
 #include <vector>
@@ -28,6 +29,8 @@ struct RunRecord {
   double peak_differential_stress = 0.0;                // q_d [Pa]
   double strain_at_peak = 0.0;                          // γ_a
   double max_ekin_over_wext = 0.0;                      // largest E_kin/W_ext at an output
+  // largest E_kin/(W_ext + W_cp) at an output; NaN read from a summary written before it existed
+  double max_ekin_over_work = std::numeric_limits<double>::quiet_NaN();
   long size = 0;                                        // particles (SPH) or dofs (FEM)
   // Wall time by phase of the last invocation (FEM: of the run, SPH: of its step), in the run's
   // order; absent when empty.

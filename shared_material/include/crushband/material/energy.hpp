@@ -23,4 +23,9 @@ struct StepEnergy {
 };
 StepEnergy step_energy(const Parameters& p, Degradation form, const State& n, const State& next, double confining);
 
+// A dynamic run's distance from quasi-static, E_kin/W, W the work put in so far; 0 while W ≤ 0
+// (docs/model.md §4). With W = W_ext + W_cp it stays a fraction where the confinement, not the
+// platen, drives a collapse (Tuffeau −6 MPa: W_ext falls below 0 while E_kin is 130 J/m).
+inline double kinetic_over_work(double kinetic, double work) { return work > 0.0 ? kinetic / work : 0.0; }
+
 }  // namespace crushband::material

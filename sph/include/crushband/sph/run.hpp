@@ -27,6 +27,7 @@ struct RunSummary {
   double wall_seconds = 0.0;
   double peak_differential_stress = 0.0, strain_at_peak = 0.0;  // q_d [Pa], γ_a
   double max_quasi_static = 0.0;                                // largest E_kin/W_ext at an output
+  double max_ekin_over_work = 0.0;                              // largest E_kin/(W_ext + W_cp) at an output
   double final_strain = 0.0;
   bool interrupted = false;  // Ctrl-C or SIGTERM
   int stop_signal = 0;       // the signal that interrupted the run

@@ -64,7 +64,8 @@ struct Measures {
   double plastic_dissipation = 0.0;   // ≥ 0, nondecreasing
   double damage_dissipation = 0.0;    // ≥ 0, nondecreasing
   double confinement_plastic_work = 0.0;
-  double quasi_static = 0.0;         // E_kin / W_ext (0 before any work)
+  double quasi_static = 0.0;         // E_kin / W_ext (0 while W_ext ≤ 0)
+  double ekin_over_work = 0.0;       // E_kin / (W_ext + W_cp), all the work put in (0 while ≤ 0)
   double max_damage = 0.0;
   double crushed_fraction = 0.0;     // of the specimen's particles, with d ≥ 0.5
   double tip_deflection = 0.0;       // the clamped plate: mean y of its free end column (0: a specimen)
