@@ -91,6 +91,16 @@ TEST(BandAngles, ABandWiderThanTheStripIsOneBandOfItsWidth) {
   EXPECT_NEAR(c.bands[0].width, 2.0 * band_width, 0.5 * delta);
 }
 
+// A horizontal crushed zone 40Δ tall across the whole width: whichever strip is the fullest, d
+// stays 1 over the whole ±16Δ line across it, so the profile has no half maximum inside the line
+// and the width is 0, which `crushband bands` reports as no FWHM (a crushed zone wider than the
+// line, such as a whole crushed specimen, is not a 32Δ band).
+TEST(BandAngles, ABandWiderThanTheProfileLineHasNoWidth) {
+  const ConjugateBands c = bands_of({{90.0, x_centre, y_centre, 40.0 * delta}});
+  ASSERT_GE(c.bands.size(), 1u);
+  EXPECT_EQ(c.bands[0].width, 0.0) << c.bands[0].angle_to_sigma1_deg;
+}
+
 TEST(BandAngles, CrossingPairsAreConjugateAndTheNeckIsCrushedOnlyWhereTheyCross) {
   const ConjugateBands x = bands_of(cross);
   expect_pair(x, 40.0);
