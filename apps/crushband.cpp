@@ -310,12 +310,11 @@ int run_bands(const BandsCommand& c) {
             << (f.fem ? "cells" : "particles") << "; fullest 4-spacing strip at beta = " << p.angle_deg
             << " deg from the horizontal, holding " << 100.0 * p.concentration << " % of them\n";
   const verification::ConjugateBands b = verification::conjugate_bands(f.x, f.y, f.damage, f.spacing);
-  for (const verification::StraightBand& band : b.bands) {
+  for (const verification::StraightBand& band : b.bands)
     std::cout << "band: beta = " << band.beta_deg << " deg, " << band.angle_to_sigma1_deg << " deg to sigma1, "
-              << 100.0 * band.share << " % of the crushed, ";
-    if (band.width > 0.0) std::cout << "FWHM of d " << band.width * 1e3 << " mm\n";
-    else std::cout << "no FWHM: d has no peak across it within 16 spacings (crushed all across)\n";
-  }
+              << 100.0 * band.share << " % of the crushed, FWHM of d " << band.width * 1e3 << " mm\n";
+  if (b.bands.empty() && b.crushed_fraction >= 0.005)
+    std::cout << "no band: d has no peak across the fullest strip within 16 spacings (a crushed zone)\n";
   std::cout << "conjugate: " << (b.conjugate ? "yes" : "no") << "; neck " << (b.neck_intact ? "intact" : "crushed")
             << " (" << 100.0 * b.neck_crushed_fraction << " % crushed)\n";
   return 0;

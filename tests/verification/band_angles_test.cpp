@@ -92,13 +92,14 @@ TEST(BandAngles, ABandWiderThanTheStripIsOneBandOfItsWidth) {
 }
 
 // A horizontal crushed zone 40Δ tall across the whole width: whichever strip is the fullest, d
-// stays 1 over the whole ±16Δ line across it, so the profile has no half maximum inside the line
-// and the width is 0, which `crushband bands` reports as no FWHM (a crushed zone wider than the
-// line, such as a whole crushed specimen, is not a 32Δ band).
-TEST(BandAngles, ABandWiderThanTheProfileLineHasNoWidth) {
+// stays 1 over the whole ±16Δ line across it, so the profile has no half maximum inside the line.
+// That is a crushed zone, not a band (nor a conjugate pair of its diagonals, as a whole crushed
+// specimen read before): no band, though half of the particles are crushed.
+TEST(BandAngles, AZoneWiderThanTheProfileLineIsNoBand) {
   const ConjugateBands c = bands_of({{90.0, x_centre, y_centre, 40.0 * delta}});
-  ASSERT_GE(c.bands.size(), 1u);
-  EXPECT_EQ(c.bands[0].width, 0.0) << c.bands[0].angle_to_sigma1_deg;
+  EXPECT_GT(c.crushed_fraction, 0.5);
+  EXPECT_TRUE(c.bands.empty()) << c.bands.size() << " bands, the first at " << c.bands.front().angle_to_sigma1_deg;
+  EXPECT_FALSE(c.conjugate);
 }
 
 TEST(BandAngles, CrossingPairsAreConjugateAndTheNeckIsCrushedOnlyWhereTheyCross) {

@@ -158,13 +158,14 @@ ConjugateBands conjugate_bands(std::span<const double> x, std::span<const double
   c.neck_intact = c.neck_crushed_fraction < 0.5;
   if (c.crushed_fraction < 0.005) return c;
   const FoundBand first = find_band(x, y, damage, crushed, spacing);
+  if (first.profile.width == 0.0) return c;  // crushed all across its line: a zone, no band
   // The whole crushed zone of the first band goes, so that the rest of it is no second band.
-  const double centre = first.profile.width > 0.0 ? first.profile.centre : first.strip.offset;
+  const double centre = first.profile.centre;
   const double half_zone = 0.5 * std::max(first.profile.width, 4.0 * spacing) + spacing;
   const FoundBand second =
       find_band(x, y, damage, outside_band(x, y, crushed, first.strip.beta_deg, centre, half_zone), spacing);
   c.bands.push_back(straight_band(first, crushed.size()));
-  if (4 * second.strip.particles.size() >= first.strip.particles.size())
+  if (4 * second.strip.particles.size() >= first.strip.particles.size() && second.profile.width > 0.0)
     c.bands.push_back(straight_band(second, crushed.size()));
   c.conjugate = c.bands.size() == 2 &&
                 c.bands[0].angle_to_sigma1_deg * c.bands[1].angle_to_sigma1_deg < 0.0 &&

@@ -37,14 +37,15 @@ struct StraightBand {
                                      // lower end ("/"), < 0 for "\"; 90 − |β| in magnitude
   double share = 0.0;                // of all crushed particles inside its strip
   double offset = 0.0;               // of its strip's particles along the normal (−sin β, cos β) [m]
-  double width = 0.0;                // full width at half maximum of d across it [m]; 0 if none
+  double width = 0.0;                // full width at half maximum of d across it [m]
 };
 
 // Up to two straight bands, fullest first. The first is the fullest strip of all crushed
 // particles; the second the fullest of those outside the first's crushed zone (within half its
 // width, at least 2Δ, plus Δ of its centre: so a band wider than its strip is one band) holding
 // at least a quarter as many as the first (a strip through scattered crushed particles holds a
-// few). `conjugate`: two bands of opposite signs whose magnitudes to σ1 differ by ≤ 10° (twice
+// few). A strip whose d has no peak across it (band_profile's width 0: crushed all along its
+// ±16Δ line, as in a whole crushed specimen) is a crushed zone, not a band. `conjugate`: two bands of opposite signs whose magnitudes to σ1 differ by ≤ 10° (twice
 // the scorecard's ±5° on each). The neck: the disc of radius 2Δ at the centre of the particles'
 // bounding box (the notched specimen's centre, between the notch tips), crushed fraction of its
 // particles; intact below 0.5. A band through the centre fills the disc (its half-width is 2Δ);
