@@ -313,7 +313,7 @@ int run_bands(const BandsCommand& c) {
   for (const verification::StraightBand& band : b.bands)
     std::cout << "band: beta = " << band.beta_deg << " deg, " << band.angle_to_sigma1_deg << " deg to sigma1, "
               << 100.0 * band.share << " % of the crushed, FWHM of d " << band.width * 1e3 << " mm\n";
-  if (b.bands.empty() && b.crushed_fraction >= 0.005)
+  if (b.crushed_zone)
     std::cout << "no band: d has no peak across the fullest strip within 16 spacings (a crushed zone)\n";
   std::cout << "conjugate: " << (b.conjugate ? "yes" : "no") << "; neck " << (b.neck_intact ? "intact" : "crushed")
             << " (" << 100.0 * b.neck_crushed_fraction << " % crushed)\n";

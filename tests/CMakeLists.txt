@@ -27,7 +27,7 @@ crushband_test(shared_material_tests
   shared_material/energy_test.cpp)
 target_link_libraries(shared_material_tests PRIVATE shared_material Boost::headers)
 
-crushband_test(io_tests io/gnuplot_test.cpp)
+crushband_test(io_tests io/gnuplot_test.cpp io/run_summary_test.cpp)
 target_link_libraries(io_tests PRIVATE io)
 
 crushband_test(scene_tests scene/input_validation_test.cpp scene/scene_test.cpp)

@@ -10,15 +10,19 @@
 namespace crushband::io {
 
 namespace {
-// One list of the fields, so the writer and the reader cannot disagree.
+// One list of the fields, so the writer and the reader cannot disagree. An optional field may be
+// absent or null in a summary written before it existed; the reader keeps its default there.
+enum class Field { required, optional };
 template <class Record, class Visit>
 void for_each_field(Record& r, Visit&& visit) {
-  visit("solver", r.solver), visit("scene_name", r.scene_name), visit("scene_file", r.scene_file);
-  visit("version", r.version), visit("commit", r.commit), visit("status", r.status), visit("reason", r.reason);
-  visit("wall_seconds", r.wall_seconds), visit("steps", r.steps), visit("size", r.size);
-  visit("target_strain", r.target_strain), visit("final_strain", r.final_strain);
-  visit("peak_differential_stress_Pa", r.peak_differential_stress), visit("strain_at_peak", r.strain_at_peak);
-  visit("max_ekin_over_wext", r.max_ekin_over_wext);
+  constexpr Field req = Field::required;
+  visit("solver", r.solver, req), visit("scene_name", r.scene_name, req), visit("scene_file", r.scene_file, req);
+  visit("version", r.version, req), visit("commit", r.commit, req), visit("status", r.status, req);
+  visit("reason", r.reason, req), visit("wall_seconds", r.wall_seconds, req), visit("steps", r.steps, req);
+  visit("size", r.size, req), visit("target_strain", r.target_strain, req), visit("final_strain", r.final_strain, req);
+  visit("peak_differential_stress_Pa", r.peak_differential_stress, req);
+  visit("strain_at_peak", r.strain_at_peak, req), visit("max_ekin_over_wext", r.max_ekin_over_wext, req);
+  visit("max_ekin_over_work", r.max_ekin_over_work, Field::optional);
 }
 }  // namespace
 
@@ -39,8 +43,7 @@ void write_text_file(const std::filesystem::path& file, const std::string& text)
 
 void write_run_record(const std::filesystem::path& file, const RunRecord& record) {
   nlohmann::ordered_json j;
-  for_each_field(record, [&](const char* key, const auto& value) { j[key] = value; });
-  j["max_ekin_over_work"] = record.max_ekin_over_work;
+  for_each_field(record, [&](const char* key, const auto& value, Field) { j[key] = value; });
   for (const auto& [phase, seconds] : record.phase_seconds) j["phase_seconds"][phase] = seconds;
   write_text_file(file, j.dump(2) + "\n");
 }
@@ -78,9 +81,9 @@ RunRecord read_run_record(const std::filesystem::path& file) {
   RunRecord r;
   try {
     const nlohmann::ordered_json j = nlohmann::ordered_json::parse(in);  // phase_seconds in the run's order
-    for_each_field(r, [&](const char* key, auto& value) { j.at(key).get_to(value); });
-    if (j.contains("max_ekin_over_work") && !j.at("max_ekin_over_work").is_null())
-      j.at("max_ekin_over_work").get_to(r.max_ekin_over_work);
+    for_each_field(r, [&](const char* key, auto& value, Field field) {
+      if (field == Field::required || (j.contains(key) && !j.at(key).is_null())) j.at(key).get_to(value);
+    });
     if (j.contains("phase_seconds"))
       for (const auto& [phase, seconds] : j.at("phase_seconds").items())
         r.phase_seconds.emplace_back(phase, seconds.get<double>());

@@ -87,6 +87,7 @@ TEST(BandAngles, SingleBandsAngleToSigma1AndWidthAreRecovered) {
 TEST(BandAngles, ABandWiderThanTheStripIsOneBandOfItsWidth) {
   const ConjugateBands c = bands_of({{-55.0, x_centre, y_centre, 2.0 * band_width}});
   ASSERT_EQ(c.bands.size(), 1u);
+  EXPECT_FALSE(c.crushed_zone);
   EXPECT_NEAR(c.bands[0].angle_to_sigma1_deg, -55.0, 2.0);
   EXPECT_NEAR(c.bands[0].width, 2.0 * band_width, 0.5 * delta);
 }
@@ -98,6 +99,7 @@ TEST(BandAngles, ABandWiderThanTheStripIsOneBandOfItsWidth) {
 TEST(BandAngles, AZoneWiderThanTheProfileLineIsNoBand) {
   const ConjugateBands c = bands_of({{90.0, x_centre, y_centre, 40.0 * delta}});
   EXPECT_GT(c.crushed_fraction, 0.5);
+  EXPECT_TRUE(c.crushed_zone);
   EXPECT_TRUE(c.bands.empty()) << c.bands.size() << " bands, the first at " << c.bands.front().angle_to_sigma1_deg;
   EXPECT_FALSE(c.conjugate);
 }

@@ -102,6 +102,10 @@ std::vector<std::size_t> crushed_particles(std::span<const double> damage) {
   return crushed;
 }
 
+double crushed_fraction(std::span<const double> damage) {
+  return damage.empty() ? 0.0 : double(crushed_particles(damage).size()) / double(damage.size());
+}
+
 Strip fullest_strip(std::span<const double> x, std::span<const double> y, std::span<const std::size_t> members,
                     double width) {
   Strip best;
@@ -153,12 +157,12 @@ ConjugateBands conjugate_bands(std::span<const double> x, std::span<const double
                                double spacing) {
   ConjugateBands c;
   const std::vector<std::size_t> crushed = crushed_particles(damage);
-  c.crushed_fraction = damage.empty() ? 0.0 : double(crushed.size()) / double(damage.size());
+  c.crushed_fraction = crushed_fraction(damage);
   c.neck_crushed_fraction = neck_crushed_fraction(x, y, damage, spacing);
   c.neck_intact = c.neck_crushed_fraction < 0.5;
-  if (c.crushed_fraction < 0.005) return c;
+  if (c.crushed_fraction < no_band_below_crushed_fraction) return c;
   const FoundBand first = find_band(x, y, damage, crushed, spacing);
-  if (first.profile.width == 0.0) return c;  // crushed all across its line: a zone, no band
+  if ((c.crushed_zone = first.profile.width == 0.0)) return c;  // crushed all across its line
   // The whole crushed zone of the first band goes, so that the rest of it is no second band.
   const double centre = first.profile.centre;
   const double half_zone = 0.5 * std::max(first.profile.width, 4.0 * spacing) + spacing;

@@ -110,10 +110,6 @@ Particles specimen(const Particles& all) {
 
 double spacing_of(const CaseResult& run) { return scene::load_scene(run.dir / "scene.toml").sph->spacing; }
 
-double crushed_fraction(const Particles& p) {
-  return p.damage.empty() ? 0.0 : double(crushed_particles(p.damage).size()) / double(p.damage.size());
-}
-
 }  // namespace
 
 SuiteOptions paper_tier_options(const SuiteOptions& o) {
@@ -342,11 +338,11 @@ std::size_t add_band_growth(io::CsvWriter& table, std::size_t index, const CaseR
   for (const std::string& group : snapshot_groups(h5)) {
     const Snapshot snap = read_snapshot(h5, group);
     const Particles p = specimen(snap.all);
-    if (!(started = started || crushed_fraction(p) >= 0.005)) continue;
+    if (!(started = started || crushed_fraction(p.damage) >= no_band_below_crushed_fraction)) continue;
     const auto sections = band_widths_of_particles(p.x, p.y, p.plastic_strain, s.sph->kh * s.sph->spacing,
                                                    s.sph->spacing, s.geometry.height, xs);
     std::vector<std::string> row = {std::to_string(index), r.study.tag, number(100.0 * snap.axial_strain, 6),
-                                    number(crushed_fraction(p), 4)};
+                                    number(crushed_fraction(p.damage), 4)};
     double sum = 0.0;
     int found = 0;
     for (const BandSection& b : sections) {

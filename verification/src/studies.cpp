@@ -160,8 +160,8 @@ BandPattern band_pattern(std::span<const double> x, std::span<const double> y, s
                          double spacing) {
   BandPattern b;
   const std::vector<std::size_t> crushed = crushed_particles(damage);
-  b.crushed_fraction = damage.empty() ? 0.0 : double(crushed.size()) / double(damage.size());
-  if (b.crushed_fraction < 0.005) return b.mode = "no band", b;
+  b.crushed_fraction = crushed_fraction(damage);
+  if (b.crushed_fraction < no_band_below_crushed_fraction) return b.mode = "no band", b;
   const Strip best = fullest_strip(x, y, crushed, 4.0 * spacing);
   b.concentration = double(best.particles.size()) / double(crushed.size());
   b.angle_deg = std::abs(best.beta_deg);

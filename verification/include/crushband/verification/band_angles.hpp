@@ -16,6 +16,13 @@ namespace crushband::verification {
 // The indices of the crushed particles, d ≥ 0.5, in increasing order.
 std::vector<std::size_t> crushed_particles(std::span<const double> damage);
 
+// Their share of all particles (0 without particles).
+double crushed_fraction(std::span<const double> damage);
+
+// Under this crushed fraction a field has no band (band_pattern, conjugate_bands, band growth):
+// a few scattered crushed particles are noise, not a zone.
+inline constexpr double no_band_below_crushed_fraction = 0.005;
+
 // Where a strip of given width holds most of the particles `members`: β from the horizontal
 // (−89 … 89°, 1° steps, direction (cos β, sin β)), its particles and their position along the
 // normal (−sin β, cos β). Ties go to the strip whose particles lie closest together across it
@@ -45,7 +52,7 @@ struct StraightBand {
 // width, at least 2Δ, plus Δ of its centre: so a band wider than its strip is one band) holding
 // at least a quarter as many as the first (a strip through scattered crushed particles holds a
 // few). A strip whose d has no peak across it (band_profile's width 0: crushed all along its
-// ±16Δ line, as in a whole crushed specimen) is a crushed zone, not a band. `conjugate`: two bands of opposite signs whose magnitudes to σ1 differ by ≤ 10° (twice
+// ±16Δ line, as in a whole crushed specimen) is a crushed zone (`crushed_zone`), not a band. `conjugate`: two bands of opposite signs whose magnitudes to σ1 differ by ≤ 10° (twice
 // the scorecard's ±5° on each). The neck: the disc of radius 2Δ at the centre of the particles'
 // bounding box (the notched specimen's centre, between the notch tips), crushed fraction of its
 // particles; intact below 0.5. A band through the centre fills the disc (its half-width is 2Δ);
@@ -53,6 +60,7 @@ struct StraightBand {
 // (as band_pattern).
 struct ConjugateBands {
   double crushed_fraction = 0.0;
+  bool crushed_zone = false;  // crushed, but d has no peak across the fullest strip: no band
   std::vector<StraightBand> bands;
   bool conjugate = false;
   double neck_crushed_fraction = 0.0;
