@@ -13,6 +13,7 @@
 #include "crushband/io/gnuplot.hpp"
 #include "crushband/io/interrupt.hpp"
 #include "crushband/io/run_folder.hpp"
+#include "crushband/io/run_summary.hpp"
 #include "crushband/scene/input.hpp"
 #include "crushband/scene/point_case.hpp"
 #include "crushband/scene/scene.hpp"
@@ -71,7 +72,11 @@ fs::path output_folder(const fs::path& resume, const fs::path& out, const scene:
 scene::Scene scene_of_run(const char* command, const fs::path& file, const fs::path& resume,
                           const std::vector<std::string>& overrides) {
   if (file.empty() == resume.empty()) throw scene::InputError(std::string(command) + ": give either SCENE or --resume DIR");
-  return resume.empty() ? scene::load_scene(file, overrides) : scene::load_scene(resume / "scene.toml");
+  if (resume.empty()) return scene::load_scene(file, overrides);
+  // A scene without `name` is named by its file: the run keeps the name it started with, not "scene".
+  scene::Scene s = scene::load_scene(resume / "scene.toml");
+  s.name = io::read_run_record(resume / "summary.json").scene_name;
+  return s;
 }
 
 // Options shared by the two solver runs.

@@ -29,9 +29,16 @@ void serialize(Archive& a, crushband::fem::RunProgress& p, const unsigned /*vers
 
 namespace crushband::fem {
 
+bool RunProgress::output_due(double strain, double interval) {
+  auto reached = [&] { return strain >= next_output * (1.0 - 1e-9); };  // round-off of Σ Δγ_a
+  if (!reached()) return false;
+  while (reached()) next_output += interval;
+  return true;
+}
+
 namespace {
 
-const std::string magic = "crushband FEM checkpoint 3";
+const std::string magic = "crushband FEM checkpoint 4";
 
 std::uint32_t crc32_of(const std::string& bytes) {
   boost::crc_32_type crc;

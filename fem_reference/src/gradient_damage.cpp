@@ -1185,7 +1185,7 @@ std::string GradientDamageSolver::committed_state() const {
   {
     boost::archive::binary_oarchive archive(bytes);
     archive << m.committed_solution << m.committed_full_residual << m.committed_top_displacement
-            << m.committed_states() << m.velocity << m.acceleration << m.dynamic_time << m.energy.external
+            << m.committed_states() << m.velocity << m.acceleration << m.dynamic_time << m.time << m.energy.external
             << m.energy.plastic << m.energy.damage << m.energy.confinement;
   }
   return bytes.str();
@@ -1199,10 +1199,10 @@ void GradientDamageSolver::restore_committed_state(const std::string& archive_by
   double top_displacement = 0.0;
   std::vector<material::State> history;
   Vector<double> velocity, acceleration;
-  double dynamic_time = 0.0;
+  double dynamic_time = 0.0, time = 0.0;
   Impl::EnergySums energy;
   archive >> solution >> full_residual >> top_displacement >> history >> velocity >> acceleration >> dynamic_time >>
-      energy.external >> energy.plastic >> energy.damage >> energy.confinement;
+      time >> energy.external >> energy.plastic >> energy.damage >> energy.confinement;
   const std::size_t points = m.triangulation.n_active_cells() * m.quadrature.size();
   if (solution.size() != m.dof_handler.n_dofs() || full_residual.size() != m.dof_handler.n_dofs() ||
       history.size() != points)
@@ -1214,7 +1214,7 @@ void GradientDamageSolver::restore_committed_state(const std::string& archive_by
   m.committed_top_displacement = m.top_displacement = top_displacement;
   m.restore_states(history);
   m.velocity = velocity, m.acceleration = acceleration;
-  m.dynamic_time = dynamic_time;
+  m.dynamic_time = dynamic_time, m.time = time;  // the VTU's TIME goes on from the checkpoint's
   m.energy = energy;
 }
 

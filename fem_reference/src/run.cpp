@@ -265,9 +265,8 @@ RunSummary run_in_folder(const scene::Scene& scene, const RunOptions& o) {
       solver, scene, final_strain, p.path,
       [&](const NewtonReport& r, double strain, double d) {
         record(r.iterations, d);
-        if (strain >= p.next_output * (1.0 - 1e-9)) {
+        if (p.output_due(strain, output_interval)) {
           snapshot(strain);
-          p.next_output += output_interval;
           checkpoint();
         }
         if (!o.verbose && terminal) show_progress(p.path.steps, strain, r.iterations, d);

@@ -1,6 +1,7 @@
 #include "crushband/io/csv.hpp"
 
 #include "crushband/io/errors.hpp"
+#include "crushband/io/run_summary.hpp"
 
 #include <cerrno>
 #include <cmath>
@@ -75,10 +76,11 @@ CsvWriter::CsvWriter(const std::filesystem::path& file, std::vector<std::string>
     throw FormatError(file.string() + ": has no row at " + std::to_string(long(keep_through)) +
                       ", where the checkpoint is (rows end at " + std::to_string(long(last)) +
                       "): it was cut or replaced, so the run cannot be continued");
-  out_ = std::fopen(file.string().c_str(), "w");
+  // The kept rows replace the file whole (a temporary file renamed over it), so a kill here leaves
+  // either curve, never a truncated one that no resume can continue.
+  write_text_file(file, kept.str());
+  out_ = std::fopen(file.string().c_str(), "a");
   if (!out_) throw WriteError(file.string() + ": cannot write: " + std::strerror(errno));
-  std::fputs(kept.str().c_str(), out_);
-  flush();
 }
 
 CsvWriter::~CsvWriter() {
@@ -100,11 +102,9 @@ void CsvWriter::row(const std::vector<std::string>& cells) {
                            std::to_string(columns_) + " columns");
   for (std::size_t i = 0; i < cells.size(); ++i) {
     const bool quote = cells[i].find_first_of(",\"") != std::string::npos;
-    std::string cell = cells[i];
-    if (quote) {
-      for (std::size_t k = 0; (k = cell.find('"', k)) != std::string::npos; k += 2) cell.insert(k, "\"");
-      cell = "\"" + cell + "\"";
-    }
+    std::string cell = quote ? "\"" : "";  // RFC 4180: quoted, with each quote doubled
+    for (const char c : cells[i]) cell += quote && c == '"' ? std::string(2, c) : std::string(1, c);
+    if (quote) cell += '"';
     std::fprintf(out_, i ? ",%s" : "%s", cell.c_str());
   }
   std::fputc('\n', out_);

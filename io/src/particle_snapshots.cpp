@@ -34,16 +34,16 @@ const std::string vertices = "/vertices";
 }  // namespace
 
 ParticleSnapshots::ParticleSnapshots(const std::filesystem::path& h5, const std::string& scene_text,
-                                     const std::string& version)
-    : file_(h5, Hdf5File::Mode::create), xdmf_(xdmf_path(h5)) {
+                                     const std::string& version, TimeAxis axis)
+    : file_(h5, Hdf5File::Mode::create), xdmf_(xdmf_path(h5)), axis_(axis) {
   file_.write_attribute("/", "scene", scene_text);
   file_.write_attribute("/", "crushband_version", version);
   file_.flush();
   write_xdmf();
 }
 
-ParticleSnapshots::ParticleSnapshots(const std::filesystem::path& h5, long resume_after_step)
-    : file_(h5, Hdf5File::Mode::append), xdmf_(xdmf_path(h5)) {
+ParticleSnapshots::ParticleSnapshots(const std::filesystem::path& h5, long resume_after_step, TimeAxis axis)
+    : file_(h5, Hdf5File::Mode::append), xdmf_(xdmf_path(h5)), axis_(axis) {
   if (!file_.exists("/snapshots")) return;
   for (const std::string& name : file_.children("/snapshots")) {
     const std::string group = "/snapshots/" + name;
@@ -115,7 +115,7 @@ void ParticleSnapshots::write_xdmf() const {
     for (const Entry& e : entries_) {
       const std::string group = group_name(e.at.step);
       x << "<Grid Name=\"step_" << e.at.step << "\" GridType=\"Uniform\">\n"
-        << "  <Time Value=\"" << exact(e.at.axial_strain) << "\"/>\n"
+        << "  <Time Value=\"" << exact(axis_ == TimeAxis::axial_strain ? e.at.axial_strain : e.at.time) << "\"/>\n"
         << "  <Information Name=\"time [s]\" Value=\"" << exact(e.at.time) << "\"/>\n"
         << "  <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << e.particles
         << "\" NodesPerElement=\"1\">";

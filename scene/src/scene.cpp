@@ -61,10 +61,12 @@ Loading read_loading(TableReader t, double pc0) {
   return l;
 }
 
-Heterogeneity read_heterogeneity(TableReader t) {
+// Every drawn p_c0 must keep σ0 = σ_c·1 inside the yield surface (p_c0 ≤ σ_c): the field's 5-SD
+// tail, 3e-7 of the points, stays at or below σ_c (Tuffeau: SD ≤ 12.5 % at −2.5 MPa, 2.1 % at −6).
+Heterogeneity read_heterogeneity(TableReader t, const Loading& loading, double pc0) {
   Heterogeneity h;
   t.choice("field", {"pc0"}, "pc0");
-  h.relative_sd = t.number("relative_sd", {0.0, 0.5, false, true});
+  h.relative_sd = t.number("relative_sd", Range::closed(0.0, (1.0 - loading.confining / pc0) / 5.0));
   h.seed = std::uint64_t(t.integer("seed", 0, std::numeric_limits<long>::max()));
   t.finish();
   return h;
@@ -276,7 +278,8 @@ Scene load_scene(const std::filesystem::path& file, std::span<const std::string>
   s.loading = s.geometry.plate ? read_plate_loading(root.table("loading"))
                                : read_loading(root.table("loading"), s.model.parameters.pc0);
   if (s.geometry.plate) check_plate_is_elastic_and_sph_only(root, s);
-  if (root.has("heterogeneity")) s.heterogeneity = read_heterogeneity(root.table("heterogeneity"));
+  if (root.has("heterogeneity"))
+    s.heterogeneity = read_heterogeneity(root.table("heterogeneity"), s.loading, s.model.parameters.pc0);
   if (root.has("sph")) s.sph = read_sph(root.table("sph"), run_extent(s));
   if (root.has("fem")) s.fem = read_fem(root.table("fem"), s.loading);
   if (root.has("output")) s.output = read_output(root.table("output"));

@@ -36,6 +36,8 @@ const std::vector<std::string>& curve_columns(const scene::Scene& s) {
   return s.geometry.plate ? plate_curve_columns : specimen_curve_columns;
 }
 
+io::TimeAxis time_axis(const scene::Scene& s) { return s.geometry.plate ? io::TimeAxis::time : io::TimeAxis::axial_strain; }
+
 std::vector<double> curve_row(const Solver& s, const Measures& m) {
   if (s.scene().geometry.plate)
     return {double(s.step_count()), s.time(), m.tip_deflection, m.kinetic_energy, m.elastic_energy, m.viscous_work};
@@ -257,8 +259,8 @@ class RunOutputs {
   RunOutputs(const scene::Scene& scene, const RunOptions& o, const Solver& solver, RunSummary& summary)
       : curve_(o.resume ? io::CsvWriter(o.out / "curve.csv", curve_columns(scene), double(solver.step_count()))
                         : io::CsvWriter(o.out / "curve.csv", curve_columns(scene))),
-        snapshots_(o.resume ? io::ParticleSnapshots(o.out / "particles.h5", solver.step_count())
-                            : io::ParticleSnapshots(o.out / "particles.h5", scene.text, o.version)),
+        snapshots_(o.resume ? io::ParticleSnapshots(o.out / "particles.h5", solver.step_count(), time_axis(scene))
+                            : io::ParticleSnapshots(o.out / "particles.h5", scene.text, o.version, time_axis(scene))),
         fields_(std::size_t(solver.particles().x.cols())),
         checkpoint_(o.out / "checkpoint.h5"),
         last_row_(o.resume ? solver.step_count() : -1),
@@ -302,6 +304,9 @@ class RunOutputs {
 // The run in its folder: the solver, its curve, snapshots and checkpoints, step by step.
 void run_in_folder(const scene::Scene& scene, const RunOptions& o, RunSummary& summary) {
   const auto start = clock::now();
+  // From the start: a signal while the checkpoint is read or the outputs reopened ends the run
+  // after its first step, with a checkpoint, not outright.
+  std::optional<io::InterruptGuard> interrupt(std::in_place);
   Solver solver(scene);
   if (o.resume) solver.read_checkpoint(o.out / "checkpoint.h5");
   summary.particles = long(solver.particles().x.cols());
@@ -315,7 +320,6 @@ void run_in_folder(const scene::Scene& scene, const RunOptions& o, RunSummary& s
   const double between = sph.output_interval / scene::run_extent(scene);  // the run's fraction between snapshots
   const long curve_every = std::max(1L, long(double(total) * between / 20.0));
   const long snapshot_every = std::max(1L, long(double(total) * between));
-  std::optional<io::InterruptGuard> interrupt(std::in_place);
   const long first_step = solver.step_count();
   ProgressLine progress(first_step, o.max_steps < 0 ? solver.steps_to_finish()
                                                     : std::min(o.max_steps, solver.steps_to_finish()));

@@ -52,6 +52,11 @@ rc=$?
 curve_sound "$work/c" || fail "the first run's curve after a refused second run and SIGTERM"
 expect "resume after SIGTERM" 0 "stopped after --steps" "$exe" run --resume "$work/c" --steps 100
 curve_sound "$work/c" || fail "a resumed curve repeats or breaks a row"
+# A scene without `name` is named by its file; a resumed run (its folder's scene.toml) keeps that name.
+sed '/^name = /d' "$scene" > "$work/unnamed_specimen.toml"
+expect "a run of a scene without a name" 0 "stopped after --steps" "$exe" run "$work/unnamed_specimen.toml" --out "$work/u" --steps 40 "${small[@]}"
+expect "its resume" 0 "stopped after --steps" "$exe" run --resume "$work/u" --steps 40
+grep -q '"scene_name": "unnamed_specimen"' "$work/u/summary.json" || fail "the resumed run is named $(grep scene_name "$work/u/summary.json")"
 
 expect "a run into a folder holding a run" 2 "holds a run already" "$exe" run "$scene" --out "$work/a" --steps 5 "${small[@]}"
 touch "$work/a/stale_figure.png"

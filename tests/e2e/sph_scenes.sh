@@ -24,6 +24,15 @@ for f in "$cases"/*.toml; do
   grep -q 'Format="HDF">particles.h5:/snapshots/step_000000040/stress' "$out/$name/particles.xdmf" \
     || { echo "$name: no final snapshot in the XDMF"; exit 1; }
   [ -s "$out/$name/checkpoint.h5" ] || { echo "$name: no checkpoint"; exit 1; }
+  # The plate has no platen (γ_a stays 0): its XDMF time is the simulated time, the curve's at step 40.
+  [ "$header" = "$plate_header" ] && python3 - "$out/$name" <<'PY'
+import re, sys
+run = sys.argv[1]
+times = [float(t) for t in re.findall(r'<Time Value="([^"]*)"', open(f"{run}/particles.xdmf").read())]
+last = float(open(f"{run}/curve.csv").read().split()[-1].split(",")[1])
+if len(times) < 2 or times[-1] != last or any(b <= a for a, b in zip(times, times[1:])):
+    sys.exit(f"plate XDMF times {times} do not rise to the curve's time {last} at step 40")
+PY
   echo "ok: $name ($(head -1 "$out/$name.log"))"
 done
 # Progress in a log file: plain lines (no carriage return) that count the 40 steps asked for.

@@ -503,7 +503,9 @@ TEST(Fem, DissipationControlFollowsThePeerlingsBarPastItsPeak) {
                 control == scene::PathControl::dissipation ? "dissipation" : "displacement", peak, lowest_after_peak,
                 most_iterations_past_peak, state.steps, path.diagnostic.c_str());
     EXPECT_EQ(path.diagnostic, "") << (control == scene::PathControl::dissipation ? "dissipation" : "displacement");
-    if (control == scene::PathControl::dissipation) EXPECT_EQ(not_quadratic, "");
+    if (control == scene::PathControl::dissipation) {
+      EXPECT_EQ(not_quadratic, "");
+    }
     return std::tuple{peak, lowest_after_peak, most_iterations_past_peak};
   };
   const auto [peak_u, low_u, its_u] = run(scene::PathControl::displacement);
@@ -577,6 +579,21 @@ TEST(Fem, ACheckpointContinuesTheLoadPathBitForBit) {
   for (std::size_t k = 0; k < forces.size(); ++k) EXPECT_EQ(forces[k], expected[k]) << "step " << k + 1;
   EXPECT_EQ(read.path.cuts, whole.cuts);
   EXPECT_EQ(read.path.newton_iterations, whole.newton_iterations);
+  EXPECT_EQ(resumed.time(), reference.time()) << "the VTU's TIME restarts at the checkpoint";
+}
+
+// A step longer than the output interval writes one output; the next is due at the first multiple
+// of the interval beyond it, not at each multiple it crossed (a VTU and a checkpoint every step
+// until the schedule caught up).
+TEST(Fem, TheOutputScheduleSkipsTheIntervalsALongStepCrossed) {
+  fem::RunProgress p;
+  p.next_output = 0.002;
+  EXPECT_FALSE(p.output_due(0.0015, 0.002));
+  EXPECT_TRUE(p.output_due(0.0105, 0.002));  // five intervals in one step
+  EXPECT_NEAR(p.next_output, 0.012, 1e-15);
+  EXPECT_FALSE(p.output_due(0.0106, 0.002));  // a short step after it
+  EXPECT_TRUE(p.output_due(0.012 * (1.0 - 1e-12), 0.002));  // Σ Δγ_a a round-off below the multiple
+  EXPECT_NEAR(p.next_output, 0.014, 1e-15);
 }
 
 // A checkpoint with a changed byte, a truncated one and one of another scene are input errors

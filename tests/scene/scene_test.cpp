@@ -2,8 +2,10 @@
 // errors naming file, key and range.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <vector>
 #include "../scratch_dir.hpp"
 
 #include "crushband/scene/scene.hpp"
@@ -77,6 +79,12 @@ TEST(Scene, BadScenesAreRejectedWithTheKeyAndRange) {
       "fem.rho_infinity' = -0.5: must be in [0, 1]");
   has(error_of(base + "[fem]\nelement_size = 1e-3\ndynamics = \"implicit\"\ncontrol = \"neck\"\n"), "fem.control");
   has(error_of(base + "[sph]\ndelta = 1e-3\n[heterogeneity]\nrelative_sd = 0.01\n"), "missing key 'heterogeneity.seed'");
+  // Tuffeau p_c0 = −6.7 MPa at σ_c = −6 MPa: SD ≤ (1 − 6/6.7)/5 = 2.09 %, so that p_c0 ≤ σ_c within 5 SD.
+  const std::string at_6MPa = "[geometry]\nwidth = 0.01\nheight = 0.02\n[material]\npreset = \"tuffeau\"\n"
+                              "[loading]\nconfining = -6e6\nplaten_speed = 1e-4\nfinal_strain = 0.02\n[sph]\ndelta = 1e-3\n";
+  has(error_of(at_6MPa + "[heterogeneity]\nrelative_sd = 0.03\nseed = 1\n"),
+      "'heterogeneity.relative_sd' = 0.03: must be in [0, 0.0208955223881]");
+  EXPECT_NO_THROW(load_scene(write(at_6MPa + "[heterogeneity]\nrelative_sd = 0.02\nseed = 1\n")));
   has(error_of(base + "[sph]\ndelta = 1e-3\n[loading]\nx = 1\n"), "scene.toml:");
   has(error_of(base + "[sph]\ndelta = 1e-3\n[output]\nfigures = 3\n"), "output.figures");
   has(error_of(base + "[sph]\ndelta = 1e-3\n[output]\nformat = \"vtk\"\n"), "unknown key 'output.format'");
@@ -233,4 +241,27 @@ TEST(Scene, BadClampedPlatesAreRejectedWithTheKeyAndRange) {
   has(error_of(plate_with("plasticity", "model = \"cam_clay\"")), "plasticity.model");
   has(error_of(plate_with("damage", "model = \"integral\"")), "damage.model");
   has(error_of(plate + "[fem]\nelement_size = 1e-3\n"), "SPH-only");
+}
+
+// The p_c0 field: N(mean, (SD·mean)²) per point, the same for one seed, another for another seed.
+// 2e5 points: the sample mean and SD are within 4 standard errors (SE of the mean SD/√n, of the SD
+// SD/√(2n)).
+TEST(Scene, ThePreconsolidationFieldIsNormalAndReproducibleFromItsSeed) {
+  const std::string het = base + "[sph]\ndelta = 1e-3\n[heterogeneity]\nrelative_sd = 0.03\nseed = ";
+  const Scene s = load_scene(write(het + "20263\n"));
+  const std::size_t n = 200000;
+  const std::vector<double> field = preconsolidation_field(s, n);
+  ASSERT_EQ(field.size(), n);
+  double sum = 0.0, squares = 0.0;
+  for (double v : field) sum += v;
+  const double mean = sum / double(n);
+  for (double v : field) squares += (v - mean) * (v - mean);
+  const double sd = std::sqrt(squares / double(n - 1)), pc0 = s.model.parameters.pc0;
+  const double expected_sd = 0.03 * std::abs(pc0);
+  EXPECT_NEAR(mean, pc0, 4.0 * expected_sd / std::sqrt(double(n)));
+  EXPECT_NEAR(sd, expected_sd, 4.0 * expected_sd / std::sqrt(2.0 * double(n)));
+  EXPECT_EQ(preconsolidation_field(s, n), field) << "one seed, two fields";
+  EXPECT_NE(preconsolidation_field(load_scene(write(het + "20264\n")), n), field) << "another seed, the same field";
+  const Scene homogeneous = load_scene(write(base + "[sph]\ndelta = 1e-3\n"));
+  EXPECT_EQ(preconsolidation_field(homogeneous, 3), std::vector<double>(3, pc0));
 }

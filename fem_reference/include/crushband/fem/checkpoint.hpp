@@ -22,6 +22,11 @@ struct RunProgress {
   double max_ekin_over_wext = 0.0;  // largest E_kin/W_ext of a curve row
   double max_ekin_over_work = 0.0;  // largest E_kin/(W_ext + W_cp) of a curve row
   double wall_seconds = 0.0;  // of all sessions up to the checkpoint
+
+  // Whether γ_a = `strain` has reached next_output; if so, next_output moves to the first multiple
+  // of `interval` beyond it, so a step longer than the interval writes one output, and the steps
+  // after it none until the next multiple (not one each until the schedule catches up).
+  bool output_due(double strain, double interval);
 };
 
 void write_checkpoint(const std::filesystem::path& file, const scene::Scene& scene,
