@@ -36,7 +36,9 @@ const std::vector<std::string>& curve_columns(const scene::Scene& s) {
   return s.geometry.plate ? plate_curve_columns : specimen_curve_columns;
 }
 
-io::TimeAxis time_axis(const scene::Scene& s) { return s.geometry.plate ? io::TimeAxis::time : io::TimeAxis::axial_strain; }
+io::TimeAxis time_axis(const scene::Scene& s) {
+  return s.geometry.plate ? io::TimeAxis::time : io::TimeAxis::axial_strain;
+}
 
 std::vector<double> curve_row(const Solver& s, const Measures& m) {
   if (s.scene().geometry.plate)
