@@ -5,7 +5,8 @@ add_library(io
   src/interrupt.cpp
   src/particle_snapshots.cpp
   src/run_folder.cpp
-  src/run_summary.cpp)
+  src/run_summary.cpp
+  src/text_file.cpp)
 add_library(crushband::io ALIAS io)
 crushband_package_library(io)
 # HDF5 stays private: only io/ knows file formats. Its headers include mpi.h.

@@ -1,7 +1,7 @@
 #include "crushband/io/csv.hpp"
 
 #include "crushband/io/errors.hpp"
-#include "crushband/io/run_summary.hpp"
+#include "crushband/io/text_file.hpp"
 
 #include <cerrno>
 #include <cmath>

@@ -1,11 +1,10 @@
 #include "crushband/io/run_summary.hpp"
 
-#include <cerrno>
-#include <cstring>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "crushband/io/errors.hpp"
+#include "crushband/io/text_file.hpp"
 
 namespace crushband::io {
 
@@ -25,21 +24,6 @@ void for_each_field(Record& r, Visit&& visit) {
   visit("max_ekin_over_work", r.max_ekin_over_work, Field::optional);
 }
 }  // namespace
-
-void write_text_file(const std::filesystem::path& file, const std::string& text) {
-  const std::filesystem::path tmp = file.string() + ".tmp";
-  {
-    std::ofstream out(tmp);
-    out << text;
-    out.flush();
-    if (!out) {
-      const std::string reason = std::strerror(errno);
-      std::filesystem::remove(tmp);
-      throw WriteError(file.string() + ": cannot write: " + reason);
-    }
-  }
-  std::filesystem::rename(tmp, file);
-}
 
 void write_run_record(const std::filesystem::path& file, const RunRecord& record) {
   nlohmann::ordered_json j;

@@ -44,9 +44,15 @@ TEST(Studies, BandPatternNamesTheModeAndAngleOfKnownMaps) {
   EXPECT_EQ(flat.angle_deg, 0.0);
   EXPECT_NEAR(flat.offset, 35e-3, 2e-3);
   EXPECT_GT(flat.concentration, 0.99);
+  EXPECT_TRUE(flat.crosses_specimen);
   const BandPattern inclined = pattern_of([](double x, double y) { return in_strip(x, y, -35.0, 70e-3, 6e-3); });
   EXPECT_EQ(inclined.mode, "shear-enhanced compaction band");
   EXPECT_NEAR(inclined.angle_deg, 35.0, 3.0);
+  EXPECT_TRUE(inclined.crosses_specimen);
+  // A band grown from the left face to 8 mm (4Δ) short of the right one has not crossed.
+  const BandPattern growing = pattern_of([](double x, double y) { return x < 27e-3 && in_strip(x, y, 0.0, 35e-3, 6e-3); });
+  EXPECT_EQ(growing.mode, "horizontal compaction band");
+  EXPECT_FALSE(growing.crosses_specimen);
   const BandPattern cross = pattern_of([](double x, double y) {
     return in_strip(x, y, 60.0, 70e-3, 6e-3) || in_strip(x, y, -60.0, 70e-3, 6e-3);
   });

@@ -162,11 +162,6 @@ BandPattern end_pattern(const CaseResult& r) {
   return band_pattern(f.x, f.y, f.damage, f.spacing);
 }
 std::string end_mode(const CaseResult& r) { return end_pattern(r).mode; }
-// |β| of the end pattern's fullest strip; NaN without a band.
-double end_angle(const CaseResult& r) {
-  const BandPattern b = end_pattern(r);
-  return b.mode == "no band" ? NAN : std::abs(b.angle_deg);
-}
 
 // A value of the FEM run, or an empty cell without one.
 template <class Measure>
@@ -250,15 +245,39 @@ double strain_of_minimum_after_peak(const CaseResult& r) {
   return low == q.end() ? NAN : 100.0 * strain[std::size_t(low - q.begin())];
 }
 
-// |β| of the fullest strip at the first snapshot with a band (band_pattern's "no band" below 0.5 % crushed).
-double first_band_angle(const CaseResult& r) {
+// The pattern of the first snapshot of an SPH run that `holds`, if any.
+template <class Holds>
+std::optional<BandPattern> first_snapshot_pattern(const CaseResult& r, Holds holds) {
   const io::Hdf5File h5(r.dir / "particles.h5", io::Hdf5File::Mode::read);
   for (const std::string& group : snapshot_groups(h5)) {
     const Particles p = specimen(read_snapshot(h5, group).all);
     const BandPattern b = band_pattern(p.x, p.y, p.damage, spacing_of(r));
-    if (b.mode != "no band") return std::abs(b.angle_deg);
+    if (holds(b)) return b;
   }
-  return NAN;
+  return std::nullopt;
+}
+
+// |β| of the fullest strip at the first snapshot with a band (band_pattern's "no band" below 0.5 % crushed).
+double first_band_angle(const CaseResult& r) {
+  const auto b = first_snapshot_pattern(r, [](const BandPattern& p) { return p.mode != "no band"; });
+  return b ? std::abs(b->angle_deg) : NAN;
+}
+
+// The pattern when the band has first crossed the specimen (BandPattern::crosses_specimen). The
+// paper's Tuffeau modes (§4.3, Fig. 14) and its −2.5 MPa angle (Fig. 10) are those of the bands
+// as they "propagate across the entire width of the sample"; after that the compaction zones
+// spread towards the platens (§4.3, on Fig. 12), and at 4 % both solvers have crushed the whole
+// specimen, so the end field reads another stage of the test.
+std::optional<BandPattern> crossing_pattern(const CaseResult& r) {
+  return first_snapshot_pattern(r, [](const BandPattern& p) { return p.mode != "no band" && p.crosses_specimen; });
+}
+std::string crossing_mode(const CaseResult& r) {
+  const auto b = crossing_pattern(r);
+  return b ? b->mode : "no band crosses the specimen";
+}
+double crossing_angle(const CaseResult& r) {
+  const auto b = crossing_pattern(r);
+  return b ? std::abs(b->angle_deg) : NAN;
 }
 
 double onset_pct(const CaseResult& r) {
@@ -270,17 +289,18 @@ void score_tuffeau(Card& card, const Results& runs, const PaperFigures& paper) {
   const auto& m = paper.tuffeau_modes;
   for (std::size_t k = 0; k < m.confining_MPa.size(); ++k) {
     const std::string stem = "tuffeau_" + tuffeau_scenes[k];
-    card.add("Tuffeau mode at sigma_c = " + number(m.confining_MPa[k], 3) + " MPa", m.source, mode_category(m.mode[k]),
-             end_mode(runs.at(stem)), fem_value(fem_of(runs, stem), end_mode), ToleranceKind::mode);
+    card.add("Tuffeau mode at sigma_c = " + number(m.confining_MPa[k], 3) + " MPa, when the band has crossed the specimen",
+             m.source, mode_category(m.mode[k]), crossing_mode(runs.at(stem)), std::nullopt, ToleranceKind::mode);
   }
-  // The FEM has no crushed fraction per output nor particle snapshots: no onset, no first-snapshot angle.
+  // The FEM has no crushed fraction per output nor snapshots of its cells: no onset, no
+  // first-snapshot or crossing reading.
   const CaseResult* low_fem = fem_of(runs, "tuffeau_2p5");
   const CaseResult &low = runs.at("tuffeau_2p5"), &high = runs.at("tuffeau_4p0");
   const auto& b2 = paper.tuffeau_bands_2p5;
   card.add("Tuffeau -2.5 MPa: first band (1 % of particles crushed) at gamma_a [%]", b2.source, b2.first_band_pct,
            onset_pct(low), std::nullopt, ToleranceKind::onset_strain);
-  card.add("Tuffeau -2.5 MPa: band angle from the horizontal at the end [deg]", b2.source, b2.band_angle_deg,
-           end_angle(low), fem_value(low_fem, end_angle), ToleranceKind::angle);
+  card.add("Tuffeau -2.5 MPa: band angle from the horizontal when it has crossed the specimen [deg]", b2.source,
+           b2.band_angle_deg, crossing_angle(low), std::nullopt, ToleranceKind::angle);
   card.add("Tuffeau -2.5 MPa: q minimum after the peak at gamma_a [%]", b2.source, b2.q_minimum_pct,
            strain_of_minimum_after_peak(low), fem_value(low_fem, strain_of_minimum_after_peak), ToleranceKind::onset_strain);
   const auto& b4 = paper.tuffeau_bands_4p0;

@@ -156,6 +156,17 @@ double first_band_strain(const fs::path& curve_csv, double fraction) {
   return -1.0;
 }
 
+namespace {
+// Whether the members' x reach within `margin` of the smallest and of the largest of all x.
+bool reaches_both_sides(std::span<const double> x, std::span<const std::size_t> members, double margin) {
+  if (x.empty() || members.empty()) return false;
+  const auto [left, right] = std::minmax_element(x.begin(), x.end());
+  const auto [first, last] =
+      std::minmax_element(members.begin(), members.end(), [&](std::size_t a, std::size_t b) { return x[a] < x[b]; });
+  return x[*first] <= *left + margin && x[*last] >= *right - margin;
+}
+}  // namespace
+
 BandPattern band_pattern(std::span<const double> x, std::span<const double> y, std::span<const double> damage,
                          double spacing) {
   BandPattern b;
@@ -166,6 +177,7 @@ BandPattern band_pattern(std::span<const double> x, std::span<const double> y, s
   b.concentration = double(best.particles.size()) / double(crushed.size());
   b.angle_deg = std::abs(best.beta_deg);
   b.offset = best.offset;
+  b.crosses_specimen = reaches_both_sides(x, best.particles, 2.0 * spacing);
   b.mode = b.crushed_fraction > 0.6  ? "whole specimen crushed"
            : b.angle_deg < 15.0      ? "horizontal compaction band"
            : b.angle_deg < 50.0      ? "shear-enhanced compaction band"

@@ -16,7 +16,7 @@
 #include <thread>
 
 #include "crushband/io/interrupt.hpp"
-#include "crushband/io/run_summary.hpp"
+#include "crushband/io/text_file.hpp"
 
 extern char** environ;
 

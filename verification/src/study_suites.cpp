@@ -41,8 +41,10 @@ double neck_band_width_mm(const PaperFigures& paper) {
 
 std::string widths_text(const CaseResult& r) {
   std::string t;
-  for (const BandSection& b : r.bands)
-    t += (t.empty() ? "" : "/") + (b.fit.found ? number(b.fit.fwhm * 1e3, 3) : std::string("-"));
+  for (const BandSection& b : r.bands) {
+    if (!t.empty()) t += '/';
+    t += b.fit.found ? number(b.fit.fwhm * 1e3, 3) : std::string("-");
+  }
   return t;
 }
 

@@ -67,7 +67,4 @@ class OwnedRun {
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
 };
 
-// A small text file (a run's scene.toml) written whole or not at all: WriteError naming the file.
-void write_text_file(const std::filesystem::path& file, const std::string& text);
-
 }  // namespace crushband::io

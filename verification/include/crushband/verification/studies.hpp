@@ -73,11 +73,14 @@ double first_band_strain(const std::filesystem::path& curve_csv, double fraction
 //   "no band" (under 0.5 % crushed), "whole specimen crushed" (over 60 %),
 //   "horizontal compaction band" (β < 15°), "shear-enhanced compaction band" (15° ≤ β < 50°),
 //   "steep shear band" (β ≥ 50°).
+// The band has crossed the specimen (`crosses_specimen`) when the strip's crushed particles reach
+// within 2Δ of both side faces (the smallest and largest x of all particles).
 struct BandPattern {
   double crushed_fraction = 0.0;
   double angle_deg = 0.0;      // β of the best strip
   double concentration = 0.0;  // share of the crushed particles inside it
   double offset = 0.0;         // mean position of its particles along the normal (−sin β, cos β) [m]
+  bool crosses_specimen = false;
   std::string mode;
 };
 BandPattern band_pattern(std::span<const double> x, std::span<const double> y, std::span<const double> damage,
