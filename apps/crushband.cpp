@@ -358,7 +358,7 @@ struct VerifyCommand {
   std::string suite;
   verification::SuiteOptions options;
   double final_strain = 0.0, speed_scale = 0.0;
-  bool no_figures = false;
+  bool no_figures = false, no_fem = false;
   fs::path plan;
 };
 
@@ -390,6 +390,8 @@ void add_verify(CLI::App& app, VerifyCommand& c, CLI::App*& sub) {
   sub->add_option("--tier", c.options.tier, "paper suite: full (the paper's settings, default) or quick (C0 = 0.5, "
                                             "speed scale 2000: 10x fewer steps)")
       ->check(CLI::IsMember({"quick", "full"}));
+  sub->add_flag("--no-fem", c.no_fem, "paper suite: leave out the FEM runs (about 6 hours of one core in the "
+                                           "full tier); the scorecard's FEM cells stay empty");
   sub->add_option("--jobs", c.options.jobs, "solver runs at once, each a child process with cores/N threads (default 1: "
                                             "one after the other in this process)")
       ->check(in(at_least_one));
@@ -403,9 +405,12 @@ int run_verify(VerifyCommand c, const Build& build, const std::string& program) 
   if (c.final_strain > 0.0) c.options.final_strain = c.final_strain;
   if (c.speed_scale > 0.0) c.options.speed_scale = c.speed_scale;
   c.options.figures = !c.no_figures;
+  c.options.fem = !c.no_fem;
   c.options.version = build.version;
   if (c.suite != "paper" && c.options.tier != "full")
     throw scene::InputError("--tier " + c.options.tier + ": tiers are the paper suite's; " + c.suite + " has none");
+  if (c.suite != "paper" && c.no_fem)
+    throw scene::InputError("--no-fem: the FEM column is the paper suite's; " + c.suite + " has none");
   if (!c.plan.empty()) {
     const std::size_t lines = verification::write_plan(c.plan, verification::study_runs(c.suite, c.options), program);
     std::cout << "wrote " << c.plan.string() << ": " << lines << " runs of " << c.suite

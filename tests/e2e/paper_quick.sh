@@ -29,7 +29,9 @@ runs=$((sph_runs + fem_runs))
 ! grep -q 'sph.C0=0.5' full.txt || fail "the full tier carries the quick tier's time step"
 [ "$(wc -l < full.txt)" -eq $((sph_runs + full_fem_runs)) ] && [ "$(grep -c '^[^ ]* fem ' full.txt)" -eq $full_fem_runs ] &&
   ! grep -q 'fem.element_size' full.txt || fail "the full plan's FEM runs: $(grep ' fem ' full.txt)"
-echo "ok: the plans list $runs (quick) and $((sph_runs + full_fem_runs)) (full) runs, each once, with their tier's settings"
+"$exe" "${suite[@]}" --no-fem --plan sph.txt > plan.log
+[ "$(wc -l < sph.txt)" -eq $sph_runs ] && ! grep -q '^[^ ]* fem ' sph.txt || fail "--no-fem plans $(wc -l < sph.txt) runs"
+echo "ok: the plans list $runs (quick), $((sph_runs + full_fem_runs)) (full) and $sph_runs (--no-fem) runs, each once, with their tier's settings"
 
 "$exe" "${suite[@]}" --tier quick > suite.log 2>&1 || fail "the suite: $(tail -3 suite.log)"
 grep -q "solver runs: $runs, 0 found finished in the cache, $runs made in this process" suite.log ||
@@ -63,4 +65,14 @@ echo "ok: particle order, band growth and $sph_runs figure sheets written"
 
 rc=0; "$exe" verify kernel --tier quick > refused.log 2>&1 || rc=$?
 [ $rc -eq 2 ] && grep -q 'tiers are the paper suite' refused.log || fail "--tier on another suite: exit $rc, $(cat refused.log)"
-echo "ok: --tier on another suite is refused with exit 2"
+rc=0; "$exe" verify kernel --no-fem > refused.log 2>&1 || rc=$?
+[ $rc -eq 2 ] && grep -q 'the FEM column is the paper suite' refused.log || fail "--no-fem on another suite: exit $rc, $(cat refused.log)"
+echo "ok: --tier and --no-fem on another suite are refused with exit 2"
+
+# Last, as it rewrites verify/: --no-fem collects the cached SPH runs, makes none, and leaves every FEM cell empty
+"$exe" "${suite[@]}" --tier quick --no-fem --no-figures > sph_only.log 2>&1 || fail "--no-fem: $(tail -3 sph_only.log)"
+grep -q "solver runs: $sph_runs, $sph_runs found finished in the cache, 0 made in this process" sph_only.log &&
+  grep -q 'FEM column: empty' sph_only.log || fail "--no-fem: $(grep 'solver runs\|FEM column' sph_only.log)"
+fem_cells=$(python3 -c 'import csv, sys; print(sum(1 for r in csv.DictReader(open(sys.argv[1])) if r["FEM"]))' verify/paper/scorecard.csv)
+[ "$fem_cells" -eq 0 ] || fail "--no-fem left $fem_cells FEM values"
+echo "ok: --no-fem scores the $sph_runs cached SPH runs with no FEM cell"

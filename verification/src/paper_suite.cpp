@@ -35,8 +35,10 @@ const std::vector<std::string> tuffeau_scenes = {"1p0", "1p5", "2p5", "3p25", "4
 StudyCase shipped(const std::string& stem) { return {stem, stem + ".toml", {}}; }
 
 // The deal.II reference of every shipped scene at its [fem] mesh; the quick tier keeps Bentheim
-// and Berea, at 1 mm elements (a Tuffeau FEM run takes 20 to 90 min of one core at 2 mm).
+// and Berea, at 1 mm elements (a Tuffeau FEM run takes 20 to 90 min of one core at 2 mm); none
+// without o.fem.
 std::vector<StudyCase> fem_cases(const SuiteOptions& o) {
+  if (!o.fem) return {};
   std::vector<std::string> stems = {"bentheim_notched"};
   for (const std::string& c : berea_confinements) stems.push_back("berea_notched_" + c);
   if (o.tier != "quick")
@@ -553,9 +555,9 @@ SuiteReport paper_suite(const SuiteOptions& options) {
     for (const auto& [tag, run] : runs)
       if (!run.study.fem) r.files.push_back(write_sheet(dir, run, paper));
   r.lines = scorecard_lines(card.rows);
-  r.lines.push_back(options.tier == "quick"
-                        ? "FEM column: the deal.II reference of the Bentheim and Berea scenes at 1 mm elements"
-                        : "FEM column: the deal.II reference of every shipped scene at its [fem] mesh");
+  r.lines.push_back(!o.fem                   ? "FEM column: empty, the FEM runs were left out (--no-fem)"
+                    : options.tier == "quick" ? "FEM column: the deal.II reference of the Bentheim and Berea scenes at 1 mm elements"
+                                              : "FEM column: the deal.II reference of every shipped scene at its [fem] mesh");
   r.lines.push_back("not scored: the second Tuffeau band at -2.5 MPa (1.11 %: snapshots are 0.2 % apart), the heterogeneous "
                     "runs (the paper gives no number; see their sheets)");
   r.lines.push_back("tier " + card.tier);

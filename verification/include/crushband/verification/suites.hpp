@@ -21,6 +21,7 @@ struct SuiteOptions {
   int jobs = 1;                    // solver runs at once: above 1, as child processes of `program`
   std::filesystem::path program;   // the crushband binary the child processes run
   std::string tier = "full";       // the paper suite's: "full" (the paper's settings) or "quick"
+  bool fem = true;                 // the paper suite's FEM runs; without them its FEM cells stay empty
 };
 
 struct SuiteReport {
