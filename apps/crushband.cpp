@@ -390,6 +390,8 @@ void add_verify(CLI::App& app, VerifyCommand& c, CLI::App*& sub) {
   sub->add_option("--tier", c.options.tier, "paper suite: full (the paper's settings, default) or quick (C0 = 0.5, "
                                             "speed scale 2000: 10x fewer steps)")
       ->check(CLI::IsMember({"quick", "full"}));
+  sub->add_flag("--collect", c.options.collect, "paper suite: score the runs the cache holds finished and make none; "
+                                               "the rows of the others read 'not run'");
   sub->add_flag("--no-fem", c.no_fem, "paper suite: leave out the FEM runs (about 6 hours of one core in the "
                                            "full tier); the scorecard's FEM cells stay empty");
   sub->add_option("--jobs", c.options.jobs, "solver runs at once, each a child process with cores/N threads (default 1: "
@@ -411,6 +413,8 @@ int run_verify(VerifyCommand c, const Build& build, const std::string& program) 
     throw scene::InputError("--tier " + c.options.tier + ": tiers are the paper suite's; " + c.suite + " has none");
   if (c.suite != "paper" && c.no_fem)
     throw scene::InputError("--no-fem: the FEM column is the paper suite's; " + c.suite + " has none");
+  if (c.suite != "paper" && c.options.collect)
+    throw scene::InputError("--collect: the paper suite's; " + c.suite + " needs every run of its study");
   if (!c.plan.empty()) {
     const std::size_t lines = verification::write_plan(c.plan, verification::study_runs(c.suite, c.options), program);
     std::cout << "wrote " << c.plan.string() << ": " << lines << " runs of " << c.suite

@@ -51,7 +51,11 @@ fem_cells=$(python3 -c 'import csv, sys; print(sum(1 for r in csv.DictReader(ope
 berea_fem=$(python3 -c 'import csv, sys
 print([r["FEM"] for r in csv.DictReader(open(sys.argv[1])) if r["quantity"] == "Berea bands at sigma_c = -250 MPa"])' $card)
 [ "$berea_fem" = "['no band']" ] || fail "the Berea FEM bands at -250 MPa, 0.05 % travel: $berea_fem, not ['no band']"
-echo "ok: the scorecard has its $rows rows with the tier, and $fem_cells FEM values"
+necks=$(python3 -c 'import csv, sys
+print([(r["SPH"], r["FEM"], r["result"]) for r in csv.DictReader(open(sys.argv[1])) if r["quantity"].startswith("Berea neck")])' $card)
+[ "$necks" = "[('no band', 'no band', 'fail'), ('no band', 'no band', 'fail'), ('no band', 'no band', 'fail')]" ] ||
+  fail "a neck without a band must not read intact: $necks"
+echo "ok: the scorecard has its $rows rows with the tier, and $fem_cells FEM values; no band, no intact neck"
 
 order=verify/paper/particle_order.csv
 [ "$(wc -l < $order)" -eq 5 ] && grep -q '^bentheim_notched_kernel_correction,true,outside the band,' $order ||
@@ -76,3 +80,17 @@ grep -q "solver runs: $sph_runs, $sph_runs found finished in the cache, 0 made i
 fem_cells=$(python3 -c 'import csv, sys; print(sum(1 for r in csv.DictReader(open(sys.argv[1])) if r["FEM"]))' verify/paper/scorecard.csv)
 [ "$fem_cells" -eq 0 ] || fail "--no-fem left $fem_cells FEM values"
 echo "ok: --no-fem scores the $sph_runs cached SPH runs with no FEM cell"
+
+# --collect scores what the cache holds and makes nothing: without the -6 MPa Tuffeau run its
+# mode row reads "not run" and every other row is scored as before
+rm -rf runs/tuffeau_6p0*
+"$exe" "${suite[@]}" --tier quick --no-fem --no-figures --collect > collect.log 2>&1 || fail "--collect: $(tail -3 collect.log)"
+grep -q "solver runs: $sph_runs, $((sph_runs - 1)) found finished in the cache, 1 not run (--collect)" collect.log &&
+  grep -q "scorecard: $rows rows, .* 1 not run" collect.log && grep -q 'not run (--collect: .*): tuffeau_6p0' collect.log ||
+  fail "--collect: $(grep 'solver runs\|scorecard\|not run' collect.log)"
+not_run=$(python3 -c 'import csv, sys
+print([r["quantity"] for r in csv.DictReader(open(sys.argv[1])) if r["result"] == "not run"])' verify/paper/scorecard.csv)
+[ -z "$(ls -d runs/tuffeau_6p0* 2> /dev/null)" ] &&
+  [ "$not_run" = "['Tuffeau mode at sigma_c = -6 MPa, when the band has crossed the specimen']" ] ||
+  fail "--collect made a run or scored a missing one: $not_run"
+echo "ok: --collect scores the cached runs, makes none, and marks the missing run's row not run"

@@ -109,3 +109,17 @@ TEST(Scorecard, AQuantityTheRunDidNotShowFailsAndReadsNone) {
   EXPECT_EQ(csv_cells(lines_of(dir / "scorecard.csv")[1])[3], "none");
   EXPECT_EQ(lines_of(dir / "scorecard.md")[2], "| quantity | §4.2, Fig. 8 | 1.09 | none |  | ±0.2 % of γ_a (absolute) | 1 | fail |");
 }
+
+// A row whose run was not made (verify paper --collect) is neither a pass nor a fail, even with a
+// value inside the tolerance, and says so in both files.
+TEST(Scorecard, ARowWhoseRunWasNotMadeReadsNotRun) {
+  ScoreRow row{"quantity", {"4.2", "8"}, 53.3, std::string("not run"), std::nullopt, ToleranceKind::angle, "1"};
+  row.made = false;
+  const ScoreRow scored = score(row);
+  EXPECT_FALSE(scored.pass);
+  const fs::path dir = crushband::testing::scratch_dir() / "scorecard_not_run";
+  write_scorecard_csv(dir / "scorecard.csv", std::vector<ScoreRow>{scored});
+  write_scorecard_markdown(dir / "scorecard.md", std::vector<ScoreRow>{scored});
+  EXPECT_EQ(csv_cells(lines_of(dir / "scorecard.csv")[1])[7], "not run");
+  EXPECT_EQ(lines_of(dir / "scorecard.md")[2], "| quantity | §4.2, Fig. 8 | 53.3 | not run |  | ±5° (absolute) | 1 | not run |");
+}

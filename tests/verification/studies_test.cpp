@@ -58,6 +58,10 @@ TEST(Studies, BandPatternNamesTheModeAndAngleOfKnownMaps) {
   });
   EXPECT_EQ(cross.mode, "steep shear band");
   EXPECT_NEAR(cross.angle_deg, 60.0, 3.0);
+  // Steeper than the specimen's diagonal (63°), a band runs from platen to platen.
+  const BandPattern steep = pattern_of([](double x, double y) { return in_strip(x, y, 75.0, 70e-3, 8e-3); });
+  EXPECT_EQ(steep.mode, "steep shear band");
+  EXPECT_TRUE(steep.crosses_specimen);
   EXPECT_EQ(pattern_of([](double, double y) { return y > 20e-3; }).mode, "whole specimen crushed");
   EXPECT_EQ(pattern_of([](double, double) { return false; }).mode, "no band");
   EXPECT_EQ(mode_category("horizontal compaction bands"), "horizontal compaction band");

@@ -144,10 +144,22 @@ using Results = std::map<std::string, CaseResult>;  // by tag
 struct Card {
   std::vector<ScoreRow> rows;
   std::string tier;
+  const Results* runs = nullptr;
   void add(std::string quantity, const PaperSource& source, ScoreValue paper, ScoreValue sph,
            std::optional<ScoreValue> fem, ToleranceKind kind, const std::string& made_by = "") {
     rows.push_back(score({std::move(quantity), source, std::move(paper), std::move(sph), std::move(fem), kind,
                           made_by.empty() ? tier : made_by}));
+  }
+  // A row measured on the SPH run `tag` (sph_of(run) its value), or, when the cache does not
+  // hold that run (--collect), a row that says so and is not scored.
+  template <class SphOf>
+  void add_of(const std::string& tag, std::string quantity, const PaperSource& source, ScoreValue paper,
+              SphOf sph_of, std::optional<ScoreValue> fem, ToleranceKind kind) {
+    const auto it = runs->find(tag);
+    if (it != runs->end()) return add(std::move(quantity), source, std::move(paper), sph_of(it->second), std::move(fem), kind);
+    ScoreRow row{std::move(quantity), source, std::move(paper), std::string("not run"), std::move(fem), kind, tier};
+    row.made = false;
+    rows.push_back(score(std::move(row)));
   }
 };
 
@@ -174,7 +186,8 @@ std::optional<ScoreValue> fem_value(const CaseResult* fem, Measure measure) {
 
 double mean_width_mm(const CaseResult& r) { return r.mean_width > 0.0 ? 1e3 * r.mean_width : NAN; }
 
-void score_bentheim(Card& card, const Results& runs, const PaperFigures& paper, const SuiteOptions& o) {
+void score_bentheim(Card& card, const PaperFigures& paper, const SuiteOptions& o) {
+  const Results& runs = *card.runs;
   const auto& res = paper.bentheim_resolution;
   const std::vector<StudyCase> resolution = resolution_cases(o), length = length_scale_cases(o);
   // The FEM of the shipped scene fills the shipped scene's rows (Δ = 0.5 mm, θ = 0.88).
@@ -183,18 +196,19 @@ void score_bentheim(Card& card, const Results& runs, const PaperFigures& paper, 
     return c.tag == bentheim.tag ? fem_value(fem, measure) : std::nullopt;
   };
   for (std::size_t k = 0; k < resolution.size(); ++k)
-    card.add("Bentheim band width at delta = " + number(res.delta_mm[k], 3) + " mm, mean FWHM at x = -6/0/+6 mm [mm]",
-             res.source, res.band_width_mm[k], mean_width_mm(runs.at(resolution[k].tag)),
-             shipped_fem(resolution[k], mean_width_mm), ToleranceKind::band_width);
+    card.add_of(resolution[k].tag,
+                "Bentheim band width at delta = " + number(res.delta_mm[k], 3) + " mm, mean FWHM at x = -6/0/+6 mm [mm]",
+                res.source, res.band_width_mm[k], mean_width_mm, shipped_fem(resolution[k], mean_width_mm),
+                ToleranceKind::band_width);
   const auto& ls = paper.bentheim_length_scale;
   for (std::size_t k = 0; k < length.size(); ++k)
-    card.add("Bentheim band width, gradient damage l = " + number(ls.l_over_delta[k], 3) + " delta [mm]", ls.source,
-             ls.band_width_mm[k], mean_width_mm(runs.at(length[k].tag)), std::nullopt, ToleranceKind::band_width);
+    card.add_of(length[k].tag, "Bentheim band width, gradient damage l = " + number(ls.l_over_delta[k], 3) + " delta [mm]",
+                ls.source, ls.band_width_mm[k], mean_width_mm, std::nullopt, ToleranceKind::band_width);
   const auto& gi = paper.bentheim_grading_index;
   const std::vector<StudyCase> theta = theta_cases(paper);
   for (std::size_t k = 0; k < theta.size(); ++k) {
-    card.add("Bentheim mode at theta = " + number(gi.theta[k], 3), gi.source, mode_category(gi.pattern[k]),
-             end_mode(runs.at(theta[k].tag)), shipped_fem(theta[k], end_mode), ToleranceKind::mode);
+    card.add_of(theta[k].tag, "Bentheim mode at theta = " + number(gi.theta[k], 3), gi.source,
+                mode_category(gi.pattern[k]), end_mode, shipped_fem(theta[k], end_mode), ToleranceKind::mode);
   }
 }
 
@@ -213,27 +227,28 @@ struct BereaReading {
 BereaReading berea_reading(const CaseResult& run) {
   const EndField f = end_field_of_run(run.dir);
   const ConjugateBands c = conjugate_bands(f.x, f.y, f.damage, f.spacing);
+  // Without a band the neck is not "intact" in the paper's sense (chevrons beside it): no reading.
   BereaReading r{c.bands.empty() ? NAN : std::abs(c.bands[0].angle_to_sigma1_deg), bands_text(c),
-                 c.neck_intact ? "intact" : "crushed"};
+                 c.bands.empty() ? "no band" : c.neck_intact ? "intact" : "crushed"};
   if (c.conjugate) r.angle = 0.5 * (r.angle + std::abs(c.bands[1].angle_to_sigma1_deg));
   return r;
 }
 
-void score_berea(Card& card, const Results& runs, const PaperFigures& paper) {
+void score_berea(Card& card, const PaperFigures& paper) {
   const auto& b = paper.berea_band_angles;
   for (std::size_t k = 0; k < berea_confinements.size(); ++k) {
     const std::string stem = "berea_notched_" + berea_confinements[k];
-    const BereaReading sph = berea_reading(runs.at(stem));
     std::optional<BereaReading> fem;
-    if (const CaseResult* f = fem_of(runs, stem)) fem = berea_reading(*f);
+    if (const CaseResult* f = fem_of(*card.runs, stem)) fem = berea_reading(*f);
     const auto of_fem = [&](auto field) { return fem ? std::optional<ScoreValue>((*fem).*field) : std::nullopt; };
+    const auto of_sph = [](auto field) { return [field](const CaseResult& r) { return ScoreValue(berea_reading(r).*field); }; };
     const std::string at = " at sigma_c = " + number(b.confining_MPa[k], 4) + " MPa";
-    card.add("Berea band angle to sigma_1" + at + " (mean of a conjugate pair) [deg]", b.source,
-             b.angle_to_sigma1_deg[k], sph.angle, of_fem(&BereaReading::angle), ToleranceKind::angle);
-    card.add("Berea bands" + at, b.source, std::string("conjugate pair"), sph.bands, of_fem(&BereaReading::bands),
-             ToleranceKind::mode);
-    card.add("Berea neck between the notches" + at, b.source, std::string("intact"), sph.neck,
-             of_fem(&BereaReading::neck), ToleranceKind::mode);
+    card.add_of(stem, "Berea band angle to sigma_1" + at + " (mean of a conjugate pair) [deg]", b.source,
+                b.angle_to_sigma1_deg[k], of_sph(&BereaReading::angle), of_fem(&BereaReading::angle), ToleranceKind::angle);
+    card.add_of(stem, "Berea bands" + at, b.source, std::string("conjugate pair"), of_sph(&BereaReading::bands),
+                of_fem(&BereaReading::bands), ToleranceKind::mode);
+    card.add_of(stem, "Berea neck between the notches" + at, b.source, std::string("intact"), of_sph(&BereaReading::neck),
+                of_fem(&BereaReading::neck), ToleranceKind::mode);
   }
 }
 
@@ -249,36 +264,37 @@ double strain_of_minimum_after_peak(const CaseResult& r) {
 
 // The pattern of the first snapshot of an SPH run that `holds`, if any.
 template <class Holds>
-std::optional<BandPattern> first_snapshot_pattern(const CaseResult& r, Holds holds) {
-  const io::Hdf5File h5(r.dir / "particles.h5", io::Hdf5File::Mode::read);
+std::optional<BandPattern> first_snapshot_pattern(const fs::path& run_dir, Holds holds) {
+  const double spacing = scene::load_scene(run_dir / "scene.toml").sph->spacing;
+  const io::Hdf5File h5(run_dir / "particles.h5", io::Hdf5File::Mode::read);
   for (const std::string& group : snapshot_groups(h5)) {
     const Particles p = specimen(read_snapshot(h5, group).all);
-    const BandPattern b = band_pattern(p.x, p.y, p.damage, spacing_of(r));
+    const BandPattern b = band_pattern(p.x, p.y, p.damage, spacing);
     if (holds(b)) return b;
   }
   return std::nullopt;
 }
 
+}  // namespace
+
+std::optional<BandPattern> crossing_pattern(const fs::path& run_dir) {
+  return first_snapshot_pattern(run_dir, [](const BandPattern& p) { return p.mode != "no band" && p.crosses_specimen; });
+}
+
+namespace {
+
 // |β| of the fullest strip at the first snapshot with a band (band_pattern's "no band" below 0.5 % crushed).
 double first_band_angle(const CaseResult& r) {
-  const auto b = first_snapshot_pattern(r, [](const BandPattern& p) { return p.mode != "no band"; });
+  const auto b = first_snapshot_pattern(r.dir, [](const BandPattern& p) { return p.mode != "no band"; });
   return b ? std::abs(b->angle_deg) : NAN;
 }
 
-// The pattern when the band has first crossed the specimen (BandPattern::crosses_specimen). The
-// paper's Tuffeau modes (§4.3, Fig. 14) and its −2.5 MPa angle (Fig. 10) are those of the bands
-// as they "propagate across the entire width of the sample"; after that the compaction zones
-// spread towards the platens (§4.3, on Fig. 12), and at 4 % both solvers have crushed the whole
-// specimen, so the end field reads another stage of the test.
-std::optional<BandPattern> crossing_pattern(const CaseResult& r) {
-  return first_snapshot_pattern(r, [](const BandPattern& p) { return p.mode != "no band" && p.crosses_specimen; });
-}
 std::string crossing_mode(const CaseResult& r) {
-  const auto b = crossing_pattern(r);
+  const auto b = crossing_pattern(r.dir);
   return b ? b->mode : "no band crosses the specimen";
 }
 double crossing_angle(const CaseResult& r) {
-  const auto b = crossing_pattern(r);
+  const auto b = crossing_pattern(r.dir);
   return b ? std::abs(b->angle_deg) : NAN;
 }
 
@@ -287,29 +303,28 @@ double onset_pct(const CaseResult& r) {
   return first < 0.0 ? NAN : 100.0 * first;
 }
 
-void score_tuffeau(Card& card, const Results& runs, const PaperFigures& paper) {
+void score_tuffeau(Card& card, const PaperFigures& paper) {
   const auto& m = paper.tuffeau_modes;
-  for (std::size_t k = 0; k < m.confining_MPa.size(); ++k) {
-    const std::string stem = "tuffeau_" + tuffeau_scenes[k];
-    card.add("Tuffeau mode at sigma_c = " + number(m.confining_MPa[k], 3) + " MPa, when the band has crossed the specimen",
-             m.source, mode_category(m.mode[k]), crossing_mode(runs.at(stem)), std::nullopt, ToleranceKind::mode);
-  }
+  for (std::size_t k = 0; k < m.confining_MPa.size(); ++k)
+    card.add_of("tuffeau_" + tuffeau_scenes[k],
+                "Tuffeau mode at sigma_c = " + number(m.confining_MPa[k], 3) + " MPa, when the band has crossed the specimen",
+                m.source, mode_category(m.mode[k]), crossing_mode, std::nullopt, ToleranceKind::mode);
   // The FEM has no crushed fraction per output nor snapshots of its cells: no onset, no
   // first-snapshot or crossing reading.
-  const CaseResult* low_fem = fem_of(runs, "tuffeau_2p5");
-  const CaseResult &low = runs.at("tuffeau_2p5"), &high = runs.at("tuffeau_4p0");
+  const CaseResult* low_fem = fem_of(*card.runs, "tuffeau_2p5");
+  const std::string low = "tuffeau_2p5", high = "tuffeau_4p0";
   const auto& b2 = paper.tuffeau_bands_2p5;
-  card.add("Tuffeau -2.5 MPa: first band (1 % of particles crushed) at gamma_a [%]", b2.source, b2.first_band_pct,
-           onset_pct(low), std::nullopt, ToleranceKind::onset_strain);
-  card.add("Tuffeau -2.5 MPa: band angle from the horizontal when it has crossed the specimen [deg]", b2.source,
-           b2.band_angle_deg, crossing_angle(low), std::nullopt, ToleranceKind::angle);
-  card.add("Tuffeau -2.5 MPa: q minimum after the peak at gamma_a [%]", b2.source, b2.q_minimum_pct,
-           strain_of_minimum_after_peak(low), fem_value(low_fem, strain_of_minimum_after_peak), ToleranceKind::onset_strain);
+  card.add_of(low, "Tuffeau -2.5 MPa: first band (1 % of particles crushed) at gamma_a [%]", b2.source,
+              b2.first_band_pct, onset_pct, std::nullopt, ToleranceKind::onset_strain);
+  card.add_of(low, "Tuffeau -2.5 MPa: band angle from the horizontal when it has crossed the specimen [deg]", b2.source,
+              b2.band_angle_deg, crossing_angle, std::nullopt, ToleranceKind::angle);
+  card.add_of(low, "Tuffeau -2.5 MPa: q minimum after the peak at gamma_a [%]", b2.source, b2.q_minimum_pct,
+              strain_of_minimum_after_peak, fem_value(low_fem, strain_of_minimum_after_peak), ToleranceKind::onset_strain);
   const auto& b4 = paper.tuffeau_bands_4p0;
-  card.add("Tuffeau -4 MPa: first band (1 % of particles crushed) at gamma_a [%]", b4.source, b4.first_band_pct,
-           onset_pct(high), std::nullopt, ToleranceKind::onset_strain);
-  card.add("Tuffeau -4 MPa: band angle from the horizontal at its first snapshot [deg]", b4.source,
-           b4.band_angle_initial_deg, first_band_angle(high), std::nullopt, ToleranceKind::angle);
+  card.add_of(high, "Tuffeau -4 MPa: first band (1 % of particles crushed) at gamma_a [%]", b4.source,
+              b4.first_band_pct, onset_pct, std::nullopt, ToleranceKind::onset_strain);
+  card.add_of(high, "Tuffeau -4 MPa: band angle from the horizontal at its first snapshot [deg]", b4.source,
+              b4.band_angle_initial_deg, first_band_angle, std::nullopt, ToleranceKind::angle);
 }
 
 // The Tuffeau material point (cases/point/tuffeau_plane_strain.toml) along plane-strain compression
@@ -489,7 +504,9 @@ fs::path write_sheet(const fs::path& dir, const CaseResult& r, const PaperFigure
   {
     io::CsvWriter marks(sheet / "marks.csv", {"axial_strain", "differential_stress", "paper"});
     for (std::size_t k = 0; k < strains.size(); ++k)
-      if (1e-2 * strains[k] <= curve.at("axial_strain").back())  // a mark beyond the run's travel has no point
+      // A mark beyond the run's travel has no point; the end's own mark went through 100·γ/100, so
+      // a rounding above γ_end keeps it.
+      if (1e-2 * strains[k] <= curve.at("axial_strain").back() * (1.0 + 1e-12))
         marks.row({1e-2 * strains[k], interpolate(curve.at("axial_strain"), curve.at("differential_stress"), 1e-2 * strains[k]),
                    k < paper_marks ? 1.0 : 0.0});
   }
@@ -503,25 +520,30 @@ fs::path write_sheet(const fs::path& dir, const CaseResult& r, const PaperFigure
 }
 
 std::vector<const CaseResult*> band_growth_runs(const Results& runs, const PaperFigures& paper, const SuiteOptions& o) {
-  std::vector<const CaseResult*> out = {&runs.at(bentheim.tag)};
+  std::vector<std::string> tags = {bentheim.tag};
   const std::vector<StudyCase> length = length_scale_cases(o);
   for (std::size_t k = 0; k < length.size(); ++k)
     if (paper.bentheim_length_scale.l_over_delta[k] == 0.5 || paper.bentheim_length_scale.l_over_delta[k] == 1.0)
-      out.push_back(&runs.at(length[k].tag));
-  for (const std::string& c : berea_confinements) out.push_back(&runs.at("berea_notched_" + c));
+      tags.push_back(length[k].tag);
+  for (const std::string& c : berea_confinements) tags.push_back("berea_notched_" + c);
+  std::vector<const CaseResult*> out;  // those the cache holds (all but with --collect)
+  for (const std::string& tag : tags)
+    if (const auto it = runs.find(tag); it != runs.end()) out.push_back(&it->second);
   return out;
 }
 
 std::vector<std::string> scorecard_lines(const std::vector<ScoreRow>& rows) {
   const auto passed = std::count_if(rows.begin(), rows.end(), [](const ScoreRow& r) { return r.pass; });
+  const auto made = std::count_if(rows.begin(), rows.end(), [](const ScoreRow& r) { return r.made; });
   std::vector<std::string> lines = {"scorecard: " + std::to_string(rows.size()) + " rows, " + std::to_string(passed) +
-                                    " pass, " + std::to_string(rows.size() - std::size_t(passed)) + " fail"};
+                                    " pass, " + std::to_string(made - passed) + " fail"};
+  if (made < std::ptrdiff_t(rows.size())) lines[0] += ", " + std::to_string(rows.size() - std::size_t(made)) + " not run";
   const auto text = [](const ScoreValue& v) {
     return std::holds_alternative<double>(v) ? number(std::get<double>(v), 4) : std::get<std::string>(v);
   };
   const auto value = [&](const ScoreValue& v) { return text(v).empty() ? std::string("none") : text(v); };
   for (const ScoreRow& r : rows)
-    if (!r.pass)
+    if (r.made && !r.pass)
       lines.push_back("fail: " + r.quantity + ": paper " + text(r.paper) + ", SPH " + value(r.sph) +
                       (r.fem ? ", FEM " + value(*r.fem) : std::string()));
   return lines;
@@ -534,11 +556,16 @@ SuiteReport paper_suite(const SuiteOptions& options) {
   const fs::path dir = o.out / "paper";
   const PaperFigures paper = load_paper(paper_figures_file(o.cases));
   Results runs;
-  for (const StudyCase& c : paper_cases(o)) runs.emplace(c.tag, run_case(c, o));
-  Card card{{}, tier_text(options)};
-  score_bentheim(card, runs, paper, o);
-  score_berea(card, runs, paper);
-  score_tuffeau(card, runs, paper);
+  std::vector<std::string> not_run;  // --collect: the runs the cache does not hold finished
+  for (const StudyCase& c : paper_cases(o)) {
+    std::optional<CaseResult> r = o.collect ? finished_case(c, o) : run_case(c, o);
+    if (r) runs.emplace(c.tag, std::move(*r));
+    else not_run.push_back(c.tag);
+  }
+  Card card{{}, tier_text(options), &runs};
+  score_bentheim(card, paper, o);
+  score_berea(card, paper);
+  score_tuffeau(card, paper);
   score_bifurcation(card, paper, o);
   SuiteReport r;
   write_scorecard_markdown(dir / "scorecard.md", card.rows);
@@ -548,7 +575,8 @@ SuiteReport paper_suite(const SuiteOptions& options) {
     io::CsvWriter order(dir / "particle_order.csv", {"run", "kernel_correction", "region", "particles", "mean_grad_unity_h",
                                                      "max_grad_unity_h", "mean_shepard_error", "max_shepard_error",
                                                      "axial_strain_pct", "settings"});
-    for (const StudyCase* c : {&bentheim, &kernel_corrected}) add_particle_order(order, runs.at(c->tag), card.tier);
+    for (const StudyCase* c : {&bentheim, &kernel_corrected})
+      if (const auto it = runs.find(c->tag); it != runs.end()) add_particle_order(order, it->second, card.tier);
   }
   for (const fs::path& f : write_band_growth(dir, band_growth_runs(runs, paper, o), card.tier, o.figures)) r.files.push_back(f);
   if (o.figures)
@@ -560,6 +588,11 @@ SuiteReport paper_suite(const SuiteOptions& options) {
                                               : "FEM column: the deal.II reference of every shipped scene at its [fem] mesh");
   r.lines.push_back("not scored: the second Tuffeau band at -2.5 MPa (1.11 %: snapshots are 0.2 % apart), the heterogeneous "
                     "runs (the paper gives no number; see their sheets)");
+  if (!not_run.empty()) {
+    std::string line = "not run (--collect: not in the cache finished):";
+    for (const std::string& tag : not_run) line += " " + tag;
+    r.lines.push_back(line);
+  }
   r.lines.push_back("tier " + card.tier);
   return r;
 }

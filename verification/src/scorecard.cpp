@@ -35,7 +35,7 @@ std::string value_text(const ScoreValue& v, int digits) {
 
 std::vector<std::string> row_cells(const ScoreRow& r, int digits) {
   return {r.quantity, source_text(r.source), value_text(r.paper, digits), value_text(r.sph, digits),
-          r.fem ? value_text(*r.fem, digits) : "", tolerance_text(r.kind), r.tier, r.pass ? "pass" : "fail"};
+          r.fem ? value_text(*r.fem, digits) : "", tolerance_text(r.kind), r.tier, !r.made ? "not run" : r.pass ? "pass" : "fail"};
 }
 
 // A markdown table cell: a '|' would end it.
@@ -88,6 +88,7 @@ bool within_tolerance(ToleranceKind kind, const ScoreValue& paper, const ScoreVa
 }
 
 ScoreRow score(ScoreRow row) {
+  if (!row.made) return row.pass = false, row;
   try {
     row.pass = within_tolerance(row.kind, row.paper, row.sph) &&
                (!row.fem || within_tolerance(row.kind, row.paper, *row.fem));

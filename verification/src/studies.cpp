@@ -130,6 +130,11 @@ CaseResult run_case(const StudyCase& c, const SuiteOptions& o) {
   return r;
 }
 
+std::optional<CaseResult> finished_case(const StudyCase& c, const SuiteOptions& o) {
+  if (run_state(run_dir(c, o), case_scene(c, o), c.fem) != RunState::finished) return std::nullopt;
+  return run_case(c, o);
+}
+
 std::vector<std::string> run_command(const StudyRun& run) {
   const StudyCase& c = run.study;
   const SuiteOptions& o = run.options;
@@ -157,13 +162,13 @@ double first_band_strain(const fs::path& curve_csv, double fraction) {
 }
 
 namespace {
-// Whether the members' x reach within `margin` of the smallest and of the largest of all x.
-bool reaches_both_sides(std::span<const double> x, std::span<const std::size_t> members, double margin) {
-  if (x.empty() || members.empty()) return false;
-  const auto [left, right] = std::minmax_element(x.begin(), x.end());
+// Whether the members' coordinates c reach within `margin` of the smallest and of the largest of all c.
+bool reaches_both_ends(std::span<const double> c, std::span<const std::size_t> members, double margin) {
+  if (c.empty() || members.empty()) return false;
+  const auto [low, high] = std::minmax_element(c.begin(), c.end());
   const auto [first, last] =
-      std::minmax_element(members.begin(), members.end(), [&](std::size_t a, std::size_t b) { return x[a] < x[b]; });
-  return x[*first] <= *left + margin && x[*last] >= *right - margin;
+      std::minmax_element(members.begin(), members.end(), [&](std::size_t a, std::size_t b) { return c[a] < c[b]; });
+  return c[*first] <= *low + margin && c[*last] >= *high - margin;
 }
 }  // namespace
 
@@ -177,7 +182,8 @@ BandPattern band_pattern(std::span<const double> x, std::span<const double> y, s
   b.concentration = double(best.particles.size()) / double(crushed.size());
   b.angle_deg = std::abs(best.beta_deg);
   b.offset = best.offset;
-  b.crosses_specimen = reaches_both_sides(x, best.particles, 2.0 * spacing);
+  b.crosses_specimen = reaches_both_ends(x, best.particles, 2.0 * spacing) ||  // side to side
+                       reaches_both_ends(y, best.particles, 2.0 * spacing);    // platen to platen (steep)
   b.mode = b.crushed_fraction > 0.6  ? "whole specimen crushed"
            : b.angle_deg < 15.0      ? "horizontal compaction band"
            : b.angle_deg < 50.0      ? "shear-enhanced compaction band"

@@ -270,21 +270,22 @@ TuffeauScore score_tuffeau_series(const Reading& reading, const ReadingsContext&
   for (std::size_t k = 0; k < tuffeau_scenes.size(); ++k) {
     const std::string& scene = tuffeau_scenes[k];
     const CaseResult c = run_case(tuffeau_case(scene, reading), o);
-    const auto particles = io::read_csv(c.dir / "final_particles.csv");
-    const double spacing = scene::load_scene(c.dir / "scene.toml").sph->spacing;
-    const BandPattern b = band_pattern(particles.at("x"), particles.at("y"), particles.at("damage"), spacing);
+    const std::optional<BandPattern> crossed = crossing_pattern(c.dir);  // the paper's modes are of that stage
+    const BandPattern b = crossed.value_or(BandPattern{});
+    const std::string mode = crossed ? b.mode : "no band crosses the specimen";
+    const auto cell = [&](double v) { return crossed ? number(v, 3) : std::string(); };
     const double first = first_band_strain(c.dir / "curve.csv");
-    const bool match = b.mode == mode_category(ctx.paper_mode[k]);
+    const bool match = mode == mode_category(ctx.paper_mode[k]);
     t.matched += match;
-    if (scene == "2p5") t.angle_2p5 = b.angle_deg;
+    if (scene == "2p5") t.angle_2p5 = crossed ? b.angle_deg : NAN;
     const auto paper = ctx.paper_first_band.find(scene);
     if (paper != ctx.paper_first_band.end()) {
       t.onset[scene] = first < 0.0 ? NAN : first - paper->second;
       t.onset_error += first < 0.0 ? 1.0 : std::abs(first - paper->second);
     }
     runs.row({reading.name, "tuffeau_" + scene, number(ctx.confining[k], 3), first < 0.0 ? "" : number(100.0 * first, 4),
-              paper != ctx.paper_first_band.end() ? number(100.0 * paper->second, 3) : "", b.mode, ctx.paper_mode[k],
-              match ? "yes" : "no", number(b.angle_deg, 3), number(b.concentration, 3), number(b.crushed_fraction, 3),
+              paper != ctx.paper_first_band.end() ? number(100.0 * paper->second, 3) : "", mode, ctx.paper_mode[k],
+              match ? "yes" : "no", cell(b.angle_deg), cell(b.concentration), cell(b.crushed_fraction),
               number(c.peak * 1e-6, 4), mean_width_cell(c), (c.dir / "final_state.png").string()});
   }
   return t;
@@ -298,7 +299,8 @@ std::pair<CaseResult, BandPattern> bentheim_reading(const Reading& reading, cons
   const scene::Scene s = scene::load_scene(c.dir / "scene.toml");
   const BandPattern b = band_pattern(particles.at("x"), particles.at("y"), particles.at("damage"), s.sph->spacing);
   neck = b.mode == "horizontal compaction band" && std::abs(b.offset - 0.5 * s.geometry.height) < 2.0e-3;
-  runs.row({reading.name, "bentheim_notched", "-250", number(100.0 * first_band_strain(c.dir / "curve.csv"), 4), "",
+  const double first = first_band_strain(c.dir / "curve.csv");
+  runs.row({reading.name, "bentheim_notched", "-250", first < 0.0 ? "" : number(100.0 * first, 4), "",
             b.mode, "single compaction band through the neck", neck ? "yes" : "no", number(b.angle_deg, 3),
             number(b.concentration, 3), number(b.crushed_fraction, 3), number(c.peak * 1e-6, 4),
             mean_width_cell(c), (c.dir / "final_state.png").string()});
@@ -312,7 +314,7 @@ SuiteReport readings_suite(const SuiteOptions& o) {
   SuiteReport r;
   const ReadingsContext ctx = readings_context(o);
   io::CsvWriter runs(dir / "readings_runs.csv",
-                        {"reading", "scene", "confining_MPa", "first_band_strain_pct", "paper_first_band_pct", "mode",
+                        {"reading", "scene", "confining_MPa", "first_band_strain_pct", "paper_first_band_pct", "mode_when_crossed",
                          "paper_mode", "match", "band_angle_deg", "concentration", "crushed_fraction", "peak_MPa",
                          "mean_fwhm_mm", "map"});
   io::CsvWriter score(dir / "readings_score.csv",

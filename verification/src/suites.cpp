@@ -55,14 +55,18 @@ SuiteReport run_suite(const std::string& name, const SuiteOptions& o) {
   const std::vector<StudyRun> runs = study_runs(name, o);
   fs::create_directories(o.out / name);
   const std::size_t missing = unfinished(runs);
-  if (o.jobs > 1) make_runs_in_child_processes(runs, o);
+  if (o.jobs > 1 && !o.collect) make_runs_in_child_processes(runs, o);
   const std::size_t here = unfinished(runs);
   SuiteReport r = suites.at(name)(o);
   if (!runs.empty()) {
     std::string line = "solver runs: " + std::to_string(runs.size()) + ", " + std::to_string(runs.size() - missing) +
                        " found finished in the cache, ";
-    if (o.jobs > 1) line += std::to_string(missing - here) + " made in " + std::to_string(o.jobs) + " child processes at once, ";
-    r.lines.push_back(line + std::to_string(here) + " made in this process");
+    if (o.collect) line += std::to_string(missing) + " not run (--collect)";
+    else {
+      if (o.jobs > 1) line += std::to_string(missing - here) + " made in " + std::to_string(o.jobs) + " child processes at once, ";
+      line += std::to_string(here) + " made in this process";
+    }
+    r.lines.push_back(line);
   }
   return r;
 }

@@ -53,14 +53,16 @@ struct ScoreRow {
   std::optional<ScoreValue> fem;  // an empty cell when absent
   ToleranceKind kind = ToleranceKind::angle;
   std::string tier;
+  bool made = true;   // false: its SPH run is not in the cache (`verify paper --collect`), so not scored
   bool pass = false;  // set by score
 };
 
-// The row with `pass` set: SPH within tolerance of the paper, and FEM too when the row has it.
+// The row with `pass` set: SPH within tolerance of the paper, and FEM too when the row has it;
+// never for a row whose run was not made.
 ScoreRow score(ScoreRow row);
 
 // The rows as written (both files): quantity, source ("§4.2, Fig. 8"), paper, SPH, FEM,
-// tolerance, tier, result ("pass"/"fail"). A NaN value (not measured: no band, no onset) reads
+// tolerance, tier, result ("pass"/"fail", "not run" for a row not made). A NaN value (not measured: no band, no onset) reads
 // "none" and fails its row. Markdown numbers have 4 significant digits; CSV
 // numbers the shortest text that reads back to the same double, and CSV cells with a comma or a
 // quote are quoted (RFC 4180).

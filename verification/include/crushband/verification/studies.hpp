@@ -4,6 +4,7 @@
 // unchanged, so a study that was stopped continues where it was. And the measures the studies
 // score a run by: band widths (docs/model.md §7), the strain of the first band and the pattern.
 #include <filesystem>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -40,6 +41,8 @@ std::filesystem::path run_dir(const StudyCase& c, const SuiteOptions& o);
 // it was interrupted). Its measures are read from the folder's summary.json whoever made it (this
 // process, `crushband verify --jobs` or a line of `--plan` run by hand).
 CaseResult run_case(const StudyCase& c, const SuiteOptions& o);
+// The finished run of the cache folder, or none: nothing is run (`verify paper --collect`).
+std::optional<CaseResult> finished_case(const StudyCase& c, const SuiteOptions& o);
 
 // One solver run of a study: the case under the options the study makes it with.
 struct StudyRun {
@@ -74,7 +77,8 @@ double first_band_strain(const std::filesystem::path& curve_csv, double fraction
 //   "horizontal compaction band" (β < 15°), "shear-enhanced compaction band" (15° ≤ β < 50°),
 //   "steep shear band" (β ≥ 50°).
 // The band has crossed the specimen (`crosses_specimen`) when the strip's crushed particles reach
-// within 2Δ of both side faces (the smallest and largest x of all particles).
+// within 2Δ of both side faces (the smallest and largest x of all particles) or, for a band steeper
+// than the specimen's diagonal, of both platens (the smallest and largest y).
 struct BandPattern {
   double crushed_fraction = 0.0;
   double angle_deg = 0.0;      // β of the best strip
@@ -85,6 +89,13 @@ struct BandPattern {
 };
 BandPattern band_pattern(std::span<const double> x, std::span<const double> y, std::span<const double> damage,
                          double spacing);
+
+// The pattern of an SPH run's first snapshot (particles.h5) at which the band has crossed the
+// specimen, or none. The paper's Tuffeau modes (§4.3, Fig. 14) and its −2.5 MPa angle (Fig. 10)
+// are those of the bands as they "propagate across the entire width of the sample"; after that
+// the compaction zones spread towards the platens (§4.3, on Fig. 12), and at 4 % both solvers
+// have crushed the whole specimen, so the end field reads another stage of the test.
+std::optional<BandPattern> crossing_pattern(const std::filesystem::path& run_dir);
 
 // The paper's mode names (cases/paper/figures.toml: tuffeau.modes, bentheim.grading_index) in
 // band_pattern's words; a band "in" or "through the neck" is horizontal.

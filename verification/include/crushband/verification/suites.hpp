@@ -22,6 +22,7 @@ struct SuiteOptions {
   std::filesystem::path program;   // the crushband binary the child processes run
   std::string tier = "full";       // the paper suite's: "full" (the paper's settings) or "quick"
   bool fem = true;                 // the paper suite's FEM runs; without them its FEM cells stay empty
+  bool collect = false;            // the paper suite scores the runs the cache holds finished, makes none
 };
 
 struct SuiteReport {
