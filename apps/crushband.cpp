@@ -409,6 +409,7 @@ int run_verify(VerifyCommand c, const Build& build, const std::string& program) 
   c.options.figures = !c.no_figures;
   c.options.fem = !c.no_fem;
   c.options.version = build.version;
+  c.options.commit = build.commit;
   if (c.suite != "paper" && c.options.tier != "full")
     throw scene::InputError("--tier " + c.options.tier + ": tiers are the paper suite's; " + c.suite + " has none");
   if (c.suite != "paper" && c.no_fem)

@@ -94,3 +94,11 @@ print([r["quantity"] for r in csv.DictReader(open(sys.argv[1])) if r["result"] =
   [ "$not_run" = "['Tuffeau mode at sigma_c = -6 MPa, when the band has crossed the specimen']" ] ||
   fail "--collect made a run or scored a missing one: $not_run"
 echo "ok: --collect scores the cached runs, makes none, and marks the missing run's row not run"
+
+# The figures are scored against the shipped scenes in order: a swapped confinement is refused
+cp -r "$cases" damaged_cases
+sed -i 's/^confining_MPa = \[-150.0, -200.0, -250.0\]/confining_MPa = [-150.0, -250.0, -200.0]/' damaged_cases/paper/figures.toml
+rc=0; "$exe" verify paper --cases damaged_cases --runs runs --out damaged --collect > damaged.log 2>&1 || rc=$?
+[ $rc -eq 2 ] && grep -q 'figures.toml: \[berea.band_angles\] confining_MPa must list the confinements' damaged.log ||
+  fail "swapped Berea confinements: exit $rc, $(cat damaged.log)"
+echo "ok: figures that do not match the shipped scenes are refused with exit 2"

@@ -86,11 +86,13 @@ TEST(Studies, RunsAreReusedWhileTheirSceneIsUnchanged) {
   o.cases = fs::path(CRUSHBAND_SOURCE_DIR) / "cases";
   o.runs = crushband::testing::scratch_dir() / "runs";
   o.figures = false;
+  o.commit = "0123abc";
   fs::remove_all(o.runs);
   const StudyCase c{"short", "bentheim_notched.toml", {"sph.delta=1.0e-3", "sph.output_interval=2.5e-4",
                                                        "loading.final_strain=5.0e-4"}};
   const CaseResult first = run_case(c, o);
   EXPECT_FALSE(first.reused);
+  EXPECT_EQ(io::read_run_record(first.dir / "summary.json").commit, "0123abc");  // a run names its build
   EXPECT_NEAR(first.final_strain, 5e-4, 1e-6);
   EXPECT_GT(first.peak, 0.0);
   const CaseResult again = run_case(c, o);

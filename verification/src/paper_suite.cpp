@@ -549,12 +549,34 @@ std::vector<std::string> scorecard_lines(const std::vector<ScoreRow>& rows) {
   return lines;
 }
 
+// σ_c of a scene stem's suffix, "3p25" → −3.25 MPa.
+double confining_of(const std::string& suffix) {
+  std::string text = suffix;
+  std::replace(text.begin(), text.end(), 'p', '.');
+  return -std::stod(text);
+}
+
+// The figures' lists are scored against the shipped scenes in order: the same confinements.
+void require_figures_match_scenes(const PaperFigures& paper, const fs::path& file) {
+  const auto require = [&](const std::vector<double>& listed, const std::vector<std::string>& stems, const std::string& key) {
+    bool same = listed.size() == stems.size();
+    for (std::size_t k = 0; same && k < stems.size(); ++k) same = std::abs(listed[k] - confining_of(stems[k])) < 1e-9;
+    if (!same)
+      throw scene::InputError(file.string() + ": " + key + " must list the confinements of the shipped scenes, " +
+                              std::to_string(stems.size()) + " values in MPa from " + number(confining_of(stems.front()), 4));
+  };
+  require(paper.berea_band_angles.confining_MPa, berea_confinements, "[berea.band_angles] confining_MPa");
+  require(paper.tuffeau_modes.confining_MPa, {tuffeau_scenes.begin(), tuffeau_scenes.begin() + 7},
+          "[tuffeau.modes] confining_MPa");
+}
+
 }  // namespace
 
 SuiteReport paper_suite(const SuiteOptions& options) {
   const SuiteOptions o = paper_tier_options(options);
   const fs::path dir = o.out / "paper";
   const PaperFigures paper = load_paper(paper_figures_file(o.cases));
+  require_figures_match_scenes(paper, paper_figures_file(o.cases));
   Results runs;
   std::vector<std::string> not_run;  // --collect: the runs the cache does not hold finished
   for (const StudyCase& c : paper_cases(o)) {

@@ -57,10 +57,10 @@ scene::Scene case_scene(const StudyCase& c, const SuiteOptions& o) {
 // never one that another study is writing.
 void make_run(const StudyCase& c, const SuiteOptions& o, const scene::Scene& s, const fs::path& dir, bool resume) {
   if (c.fem) {
-    const fem::RunSummary f = fem::run(s, {dir, o.figures, o.version, 0, false, resume, !resume});
+    const fem::RunSummary f = fem::run(s, {dir, o.figures, o.version, 0, false, resume, !resume, o.commit});
     if (f.interrupted) throw StudyInterrupted("interrupted in " + dir.string(), f.signal_number);
   } else {
-    const sph::RunSummary p = sph::run(s, {dir, resume, -1, o.figures, o.version, !resume});
+    const sph::RunSummary p = sph::run(s, {dir, resume, -1, o.figures, o.version, !resume, o.commit});
     if (p.interrupted) throw StudyInterrupted("interrupted in " + dir.string(), p.stop_signal);
   }
 }

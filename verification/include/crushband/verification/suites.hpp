@@ -18,6 +18,7 @@ struct SuiteOptions {
   std::vector<std::string> overrides;        // KEY=VALUE applied to every scene of the study
   bool figures = true;                       // also the figures of every solver run
   std::string version;
+  std::string commit;              // of the build, in the summary.json of every run made in this process
   int jobs = 1;                    // solver runs at once: above 1, as child processes of `program`
   std::filesystem::path program;   // the crushband binary the child processes run
   std::string tier = "full";       // the paper suite's: "full" (the paper's settings) or "quick"
