@@ -238,10 +238,11 @@ void score_berea(Card& card, const PaperFigures& paper) {
   const auto& b = paper.berea_band_angles;
   for (std::size_t k = 0; k < berea_confinements.size(); ++k) {
     const std::string stem = "berea_notched_" + berea_confinements[k];
-    std::optional<BereaReading> fem;
+    std::optional<BereaReading> sph, fem;  // each read once, for its three rows
+    if (const auto it = card.runs->find(stem); it != card.runs->end()) sph = berea_reading(it->second);
     if (const CaseResult* f = fem_of(*card.runs, stem)) fem = berea_reading(*f);
     const auto of_fem = [&](auto field) { return fem ? std::optional<ScoreValue>((*fem).*field) : std::nullopt; };
-    const auto of_sph = [](auto field) { return [field](const CaseResult& r) { return ScoreValue(berea_reading(r).*field); }; };
+    const auto of_sph = [&](auto field) { return [&sph, field](const CaseResult&) { return ScoreValue((*sph).*field); }; };
     const std::string at = " at sigma_c = " + number(b.confining_MPa[k], 4) + " MPa";
     card.add_of(stem, "Berea band angle to sigma_1" + at + " (mean of a conjugate pair) [deg]", b.source,
                 b.angle_to_sigma1_deg[k], of_sph(&BereaReading::angle), of_fem(&BereaReading::angle), ToleranceKind::angle);

@@ -88,6 +88,15 @@ std::string settings_suffix(const StudyCase& c, const SuiteOptions& o) {
   return s.str();
 }
 
+// Whether the members' coordinates c reach within `margin` of the smallest and of the largest of all c.
+bool reaches_both_ends(std::span<const double> c, std::span<const std::size_t> members, double margin) {
+  if (c.empty() || members.empty()) return false;
+  const auto [low, high] = std::minmax_element(c.begin(), c.end());
+  const auto [first, last] =
+      std::minmax_element(members.begin(), members.end(), [&](std::size_t a, std::size_t b) { return c[a] < c[b]; });
+  return c[*first] <= *low + margin && c[*last] >= *high - margin;
+}
+
 }  // namespace
 
 std::vector<std::string> case_overrides(const StudyCase& c, const SuiteOptions& o) {
@@ -160,17 +169,6 @@ double first_band_strain(const fs::path& curve_csv, double fraction) {
     if (crushed[k] >= fraction) return strain[k];
   return -1.0;
 }
-
-namespace {
-// Whether the members' coordinates c reach within `margin` of the smallest and of the largest of all c.
-bool reaches_both_ends(std::span<const double> c, std::span<const std::size_t> members, double margin) {
-  if (c.empty() || members.empty()) return false;
-  const auto [low, high] = std::minmax_element(c.begin(), c.end());
-  const auto [first, last] =
-      std::minmax_element(members.begin(), members.end(), [&](std::size_t a, std::size_t b) { return c[a] < c[b]; });
-  return c[*first] <= *low + margin && c[*last] >= *high - margin;
-}
-}  // namespace
 
 BandPattern band_pattern(std::span<const double> x, std::span<const double> y, std::span<const double> damage,
                          double spacing) {
