@@ -65,6 +65,7 @@ target_compile_definitions(sph_tests PRIVATE CRUSHBAND_SOURCE_DIR="${PROJECT_SOU
 target_link_libraries(sph_tests PRIVATE sph Boost::headers)
 
 crushband_scene_script(e2e.sph_scenes sph_scenes.sh e2e 600)
+crushband_scene_script(e2e.crushing_snapshots crushing_snapshots.sh e2e 120)
 
 crushband_test(fem_tests fem/fem_test.cpp fem/dynamics_test.cpp)
 target_link_libraries(fem_tests PRIVATE fem_reference)

@@ -82,6 +82,7 @@ SphSettings read_sph(TableReader t, double run_extent) {
   s.speed_scale = t.number("speed_scale", {1.0, INFINITY, false, true}, s.speed_scale);
   s.density_scale = t.number("density_scale", {1.0, INFINITY, false, true}, s.density_scale);
   s.output_interval = t.number("output_interval", {0.0, run_extent, true, false}, run_extent / 20.0);
+  s.output_crushed_interval = t.number("output_crushed_interval", Range::closed(0.0, 1.0), 0.0);
   s.viscosity_alpha = t.number("viscosity_alpha", Range::non_negative(), s.viscosity_alpha);
   s.viscosity_beta = t.number("viscosity_beta", Range::non_negative(), s.viscosity_beta);
   s.kernel_correction = t.boolean("kernel_correction", false);
@@ -310,12 +311,14 @@ double gradient_length_squared(const DamageSettings& d, double spacing, double h
   return 5.0 * h * h / 36.0;
 }
 
-// Both texts as TOML documents, less the [fem] table for an SPH run, which never reads it; a
-// text that is not TOML (a scene built in code) is compared as text.
+// Both texts as TOML documents, less what the solver never reads (an SPH run: [fem]; an FEM run:
+// [sph] output_crushed_interval); a text that is not TOML (a scene built in code) is compared as text.
 bool same_run_scene(const std::string& stored, const Scene& s, bool fem) {
   try {
     toml::table run = toml::parse(stored), asked = toml::parse(s.text);
-    if (!fem) run.erase("fem"), asked.erase("fem");
+    for (toml::table* doc : {&run, &asked})
+      if (!fem) doc->erase("fem");
+      else if (toml::table* sph = (*doc)["sph"].as_table()) sph->erase("output_crushed_interval");  // SPH snapshots only
     return run == asked;
   } catch (const toml::parse_error&) {
     return stored == s.text;

@@ -265,9 +265,17 @@ class RunOutputs {
                             : io::ParticleSnapshots(o.out / "particles.h5", scene.text, o.version, time_axis(scene))),
         fields_(std::size_t(solver.particles().x.cols())),
         checkpoint_(o.out / "checkpoint.h5"),
+        crushed_interval_(scene.sph->output_crushed_interval),
         last_row_(o.resume ? solver.step_count() : -1),
-        last_snapshot_(last_row_) {
+        last_snapshot_(last_row_),
+        crushed_at_snapshot_(o.resume ? solver.measures().crushed_fraction : 0.0) {
     if (o.resume && !scene.geometry.plate) summarise_kept_curve(o.out / "curve.csv", summary);
+  }
+
+  // [sph] output_crushed_interval: the crushed fraction has grown by it since the last snapshot
+  // (a resumed run's checkpoint is its last snapshot). Measured only where the scene asks for it.
+  bool crushing_snapshot_due(const Solver& solver) const {
+    return crushed_interval_ > 0.0 && solver.measures().crushed_fraction >= crushed_at_snapshot_ + crushed_interval_;
   }
 
   // A curve row with the summary's peak and largest E_kin/W_ext; with `snapshot`, also the
@@ -289,6 +297,7 @@ class RunOutputs {
       fields_.write(snapshots_, solver);
       solver.write_checkpoint(checkpoint_);
       last_snapshot_ = solver.step_count();
+      crushed_at_snapshot_ = m.crushed_fraction;
     }
   }
 
@@ -300,7 +309,9 @@ class RunOutputs {
   io::ParticleSnapshots snapshots_;
   SnapshotFields fields_;
   std::filesystem::path checkpoint_;
+  double crushed_interval_;
   long last_row_, last_snapshot_;
+  double crushed_at_snapshot_;
 };
 
 // The run in its folder: the solver, its curve, snapshots and checkpoints, step by step.
@@ -329,7 +340,8 @@ void run_in_folder(const scene::Scene& scene, const RunOptions& o, RunSummary& s
     while (!solver.finished() && (o.max_steps < 0 || solver.step_count() - first_step < o.max_steps)) {
       solver.step();
       const long n = solver.step_count();
-      if (n % snapshot_every == 0 || n % curve_every == 0) outputs.record(solver, summary, n % snapshot_every == 0);
+      const bool snapshot = n % snapshot_every == 0 || outputs.crushing_snapshot_due(solver);
+      if (snapshot || n % curve_every == 0) outputs.record(solver, summary, snapshot);
       if (interrupt->requested()) {
         summary.interrupted = true;
         summary.stop_signal = interrupt->signal_number();

@@ -50,6 +50,8 @@ TEST(Scene, DefaultSceneReadsAsTheModelDescribesIt) {
   EXPECT_EQ(s.sph->boundary_layers, 3);  // ⌈2 k_h⌉ at k_h = 1.5
   EXPECT_EQ(s.sph->dummy_velocity, DummyVelocity::platen);
   EXPECT_EQ(s.sph->plastic_driver, PlasticDriver::lagged);
+  EXPECT_EQ(s.sph->output_crushed_interval, 0.0);  // no snapshot but the output interval's
+  EXPECT_EQ(load_scene(fs::path(CRUSHBAND_SOURCE_DIR) / "cases" / "tuffeau_4p0.toml").sph->output_crushed_interval, 0.02);
   ASSERT_TRUE(s.fem);
   EXPECT_EQ(s.fem->degree_displacement, 2);
   EXPECT_NE(s.text.find("[geometry]"), std::string::npos);
@@ -68,6 +70,8 @@ TEST(Scene, BadScenesAreRejectedWithTheKeyAndRange) {
       "'sph.plastic_driver' = \"explicit\"");
   has(error_of(base + "[sph]\ndelta = 1e-3\nplastic_driver = \"explicit\"\n"), "\"lagged\", \"implicit\"");
   has(error_of(base + "[sph]\ndelta = -1e-3\n"), "sph.delta");
+  has(error_of(base + "[sph]\ndelta = 1e-3\noutput_crushed_interval = 1.5\n"),
+      "'sph.output_crushed_interval' = 1.5: must be in [0, 1]");
   has(error_of(base + "[sph]\ndelta = 1e-3\n[geometry.notch]\nheight = 1e-3\ndepth = 6e-3\n"),
       "geometry.notch.depth' = 0.006: must be in (0, 0.005)");
   has(error_of(base + "[fem]\nelement_size = 1e-3\ndegree_displacement = 4\n"), "fem.degree_displacement");
@@ -146,6 +150,9 @@ TEST(Scene, AStoredSceneIsTheSameRunWhenItsDocumentAgreesForThatSolver) {
   const Scene spacing = load_scene(file, std::vector<std::string>{"sph.delta=0.4e-3", "sph.kh=1.875"});
   EXPECT_FALSE(same_run_scene(shipped.text, spacing, false));
   EXPECT_FALSE(same_run_scene(shipped.text, spacing, true));
+  const Scene crushing = load_scene(file, std::vector<std::string>{"sph.output_crushed_interval=0.02"});
+  EXPECT_FALSE(same_run_scene(shipped.text, crushing, false));  // more SPH snapshots
+  EXPECT_TRUE(same_run_scene(shipped.text, crushing, true));    // a key the FEM does not read
   EXPECT_FALSE(same_run_scene("[geometry\n", shipped, false));
   Scene built_in_code = shipped;
   built_in_code.text = "block of 18 x 38 particles";

@@ -64,6 +64,7 @@ struct SphSettings {
   double speed_scale = 1.0;    // platen speed multiplier (time scaling)
   double density_scale = 1.0;  // mass/density multiplier (time scaling)
   double output_interval = 0.0;  // γ_a between snapshots (the clamped plate: seconds)
+  double output_crushed_interval = 0.0;  // growth of the crushed fraction that adds a snapshot; 0: none
   double viscosity_alpha = 0.2, viscosity_beta = 0.4;  // Monaghan α_π, β_π
   bool kernel_correction = false;  // gradient correction at free surfaces (docs/model.md §3)
   DummyVelocity dummy_velocity = DummyVelocity::platen;
@@ -122,7 +123,8 @@ Scene load_scene(const std::filesystem::path& file, std::span<const std::string>
 
 // Whether the scene text stored with a run describes the run `s` asks of one solver: the same
 // document, whatever its layout and comments; an SPH run ignores [fem] (a change of FEM mesh or
-// integrator keeps the SPH runs of a study), the FEM reads [sph]'s spacing and scales.
+// integrator keeps the SPH runs of a study), the FEM reads [sph]'s spacing, scales and output
+// interval, but not its output_crushed_interval.
 bool same_run_scene(const std::string& stored, const Scene& s, bool fem);
 
 // What [sph] output_interval divides into the run: final_strain, or the clamped plate's end_time.
