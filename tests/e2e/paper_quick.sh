@@ -18,7 +18,7 @@ cd "$out"
 "$exe" "${suite[@]}" --tier quick --plan quick.txt > plan.log
 "$exe" "${suite[@]}" --plan full.txt > plan.log
 sph_runs=24  # 4 Δ + 5 l + 2 more θ + kernel correction + 3 Berea + 9 Tuffeau (the shipped Bentheim once)
-fem_runs=4 full_fem_runs=13  # quick: Bentheim and the 3 Berea at 1 mm; full: every shipped scene
+fem_runs=4 full_fem_runs=5  # quick: Bentheim and the 3 Berea at 1 mm; full: and Tuffeau -2.5 MPa, as shipped
 runs=$((sph_runs + fem_runs))
 [ "$(wc -l < quick.txt)" -eq $runs ] || fail "the quick plan has $(wc -l < quick.txt) runs, not $runs"
 [ "$(grep -o -- '--out [^ ]*' quick.txt | sort -u | wc -l)" -eq $runs ] || fail "a run is planned twice"
@@ -28,7 +28,7 @@ runs=$((sph_runs + fem_runs))
   fail "the quick plan's FEM runs: $(grep ' fem ' quick.txt)"
 ! grep -q 'sph.C0=0.5' full.txt || fail "the full tier carries the quick tier's time step"
 [ "$(wc -l < full.txt)" -eq $((sph_runs + full_fem_runs)) ] && [ "$(grep -c '^[^ ]* fem ' full.txt)" -eq $full_fem_runs ] &&
-  ! grep -q 'fem.element_size' full.txt || fail "the full plan's FEM runs: $(grep ' fem ' full.txt)"
+  ! grep -q 'fem.element_size' full.txt && grep -q '^[^ ]* fem [^ ]*/tuffeau_2p5\.toml ' full.txt || fail "the full plan's FEM runs: $(grep ' fem ' full.txt)"
 "$exe" "${suite[@]}" --no-fem --plan sph.txt > plan.log
 [ "$(wc -l < sph.txt)" -eq $sph_runs ] && ! grep -q '^[^ ]* fem ' sph.txt || fail "--no-fem plans $(wc -l < sph.txt) runs"
 echo "ok: the plans list $runs (quick), $((sph_runs + full_fem_runs)) (full) and $sph_runs (--no-fem) runs, each once, with their tier's settings"

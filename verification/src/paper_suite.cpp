@@ -34,15 +34,16 @@ const std::vector<std::string> tuffeau_scenes = {"1p0", "1p5", "2p5", "3p25", "4
 
 StudyCase shipped(const std::string& stem) { return {stem, stem + ".toml", {}}; }
 
-// The deal.II reference of every shipped scene at its [fem] mesh; the quick tier keeps Bentheim
-// and Berea, at 1 mm elements (a Tuffeau FEM run takes 20 to 90 min of one core at 2 mm); none
+// The deal.II reference of the shipped scenes a row reads, at their [fem] mesh: Bentheim (the
+// Δ = 0.5 mm width, the θ = 0.88 mode), Berea, and Tuffeau −2.5 MPa for its q minimum. The other
+// Tuffeau rows read snapshots, which the FEM does not keep, so their runs (20 to 90 min of one
+// core each) would feed no row. The quick tier keeps Bentheim and Berea, at 1 mm elements; none
 // without o.fem.
 std::vector<StudyCase> fem_cases(const SuiteOptions& o) {
   if (!o.fem) return {};
   std::vector<std::string> stems = {"bentheim_notched"};
   for (const std::string& c : berea_confinements) stems.push_back("berea_notched_" + c);
-  if (o.tier != "quick")
-    for (const std::string& s : tuffeau_scenes) stems.push_back("tuffeau_" + s);
+  if (o.tier != "quick") stems.push_back("tuffeau_2p5");
   std::vector<StudyCase> cases;
   for (const std::string& stem : stems)
     cases.push_back({stem + "_fem", stem + ".toml",
@@ -608,7 +609,7 @@ SuiteReport paper_suite(const SuiteOptions& options) {
   r.lines = scorecard_lines(card.rows);
   r.lines.push_back(!o.fem                   ? "FEM column: empty, the FEM runs were left out (--no-fem)"
                     : options.tier == "quick" ? "FEM column: the deal.II reference of the Bentheim and Berea scenes at 1 mm elements"
-                                              : "FEM column: the deal.II reference of every shipped scene at its [fem] mesh");
+                                              : "FEM column: the deal.II reference of the Bentheim, Berea and Tuffeau -2.5 MPa scenes at their [fem] mesh");
   r.lines.push_back("not scored: the second Tuffeau band at -2.5 MPa (1.11 %: snapshots are 0.2 % apart), the heterogeneous "
                     "runs (the paper gives no number; see their sheets)");
   if (!not_run.empty()) {
