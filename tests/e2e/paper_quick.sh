@@ -36,15 +36,15 @@ echo "ok: the plans list $runs (quick), $((sph_runs + full_fem_runs)) (full) and
 "$exe" "${suite[@]}" --tier quick > suite.log 2>&1 || fail "the suite: $(tail -3 suite.log)"
 grep -q "solver runs: $runs, 0 found finished in the cache, $runs made in this process" suite.log ||
   fail "$(grep 'solver runs' suite.log)"
-# 4 + 5 widths, 3 θ modes, 3 × 3 Berea, 7 modes + 5 Tuffeau onsets/angles, 4 material-point angles
-card=verify/paper/scorecard.csv rows=37
+# 4 + 5 widths, 3 θ modes, 3 × 3 Berea, 7 modes + 6 Tuffeau onsets/angles, 4 material-point angles
+card=verify/paper/scorecard.csv rows=38
 [ "$(($(wc -l < $card) - 1))" -eq $rows ] || fail "$card has $(($(wc -l < $card) - 1)) rows, not $rows"
 [ "$(grep -c ',quick; SPH speed scale 2000;' $card)" -eq $((rows - 4)) ] &&
   [ "$(grep -c ',material point (every tier),' $card)" -eq 4 ] || fail "a row does not name its tier"
 [ "$(grep -c '^| ' verify/paper/scorecard.md)" -eq $((rows + 2)) ] || fail "scorecard.md is not the CSV's table"
 grep -q '^Tuffeau -2.5 MPa: first band (1 % of particles crushed) at gamma_a \[%\],.*,1.09,none,,' $card ||
   fail "an onset that did not happen does not read none: $(grep 'first band' $card | head -1)"
-grep -q 'scorecard: 37 rows, ' suite.log || fail "no scorecard line in the summary"
+grep -q "scorecard: $rows rows, " suite.log || fail "no scorecard line in the summary"
 # FEM values: the shipped Bentheim scene's width (Δ = 0.5 mm) and mode (θ = 0.88), 3 × 3 Berea
 fem_cells=$(python3 -c 'import csv, sys; print(sum(1 for r in csv.DictReader(open(sys.argv[1])) if r["FEM"]))' $card)
 [ "$fem_cells" -eq 11 ] || fail "$card has $fem_cells FEM values, not 11"

@@ -5,12 +5,14 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include "../scratch_dir.hpp"
 #include <map>
 #include <numbers>
 #include <sstream>
 
 #include "crushband/io/csv.hpp"
+#include "crushband/io/particle_snapshots.hpp"
 #include "crushband/io/run_summary.hpp"
 #include "crushband/scene/input.hpp"
 #include "crushband/verification/laplacian.hpp"
@@ -66,6 +68,48 @@ TEST(Studies, BandPatternNamesTheModeAndAngleOfKnownMaps) {
   EXPECT_EQ(pattern_of([](double, double) { return false; }).mode, "no band");
   EXPECT_EQ(mode_category("horizontal compaction bands"), "horizontal compaction band");
   EXPECT_EQ(mode_category("steep shear band"), "steep shear band");
+}
+
+// A run folder of the Tuffeau scene whose snapshots, at γ_a = 0.1 %, 0.2 %, ..., hold the maps
+// `crushed[k]` (d = 1 where it holds) on the 2 mm lattice, with one platen particle (kind 1).
+template <class Map>
+fs::path run_of_maps(const std::string& name, const std::vector<Map>& crushed) {
+  const fs::path dir = crushband::testing::scratch_dir() / name;
+  fs::create_directories(dir);
+  fs::copy_file(fs::path(CRUSHBAND_SOURCE_DIR) / "cases" / "tuffeau_2p5.toml", dir / "scene.toml",
+                fs::copy_options::overwrite_existing);
+  std::vector<double> position, kind;
+  for (double px = -34e-3; px <= 34e-3; px += 2e-3)
+    for (double py = 1e-3; py < 140e-3; py += 2e-3) position.push_back(px), position.push_back(py), kind.push_back(0.0);
+  position.push_back(0.0), position.push_back(141e-3), kind.push_back(1.0);
+  const std::size_t n = kind.size();
+  io::ParticleSnapshots out(dir / "particles.h5", "synthetic", "test", io::TimeAxis::axial_strain);
+  for (std::size_t k = 0; k < crushed.size(); ++k) {
+    std::vector<double> damage(n, 1.0), zero(n, 0.0);  // the platen particle reads crushed: it must not count
+    for (std::size_t i = 0; i + 1 < n; ++i) damage[i] = crushed[k](position[2 * i], position[2 * i + 1]) ? 1.0 : 0.0;
+    const std::vector<io::ParticleField> fields = {{"eps_acc_p", io::FieldType::scalar, zero},
+        {"damage", io::FieldType::scalar, damage}, {"density", io::FieldType::scalar, zero},
+        {"kind", io::FieldType::scalar, kind}};
+    out.write({long(k), 1e-3 * double(k + 1), 0.0}, position, fields);
+  }
+  return dir;
+}
+
+TEST(Studies, SnapshotReadingsAreThoseOfTheFirstSnapshotThatShowsThem) {
+  using Map = std::function<bool(double, double)>;
+  const Map none = [](double, double) { return false; };
+  const Map growing = [](double x, double y) { return x < 27e-3 && in_strip(x, y, 0.0, 100e-3, 6e-3); };
+  const Map crossed = [](double x, double y) { return in_strip(x, y, 10.0, 100e-3, 6e-3); };
+  const Map second = [](double x, double y) { return in_strip(x, y, 0.0, 100e-3, 6e-3) || in_strip(x, y, 35.0, 40e-3, 6e-3); };
+  const fs::path run = run_of_maps("snapshot_readings", std::vector<Map>{none, growing, crossed, second, second});
+  const auto crossing = crossing_pattern(run);
+  ASSERT_TRUE(crossing);
+  EXPECT_NEAR(crossing->angle_deg, 10.0, 2.0);  // the third snapshot's band, not the fourth's
+  EXPECT_TRUE(crossing->crosses_specimen);
+  EXPECT_DOUBLE_EQ(second_band_strain(run), 4e-3);
+  const fs::path single = run_of_maps("snapshot_readings_single", std::vector<Map>{none, growing, crossed});
+  EXPECT_EQ(second_band_strain(single), -1.0);
+  EXPECT_FALSE(crossing_pattern(run_of_maps("snapshot_readings_none", std::vector<Map>{none, growing})));
 }
 
 TEST(Studies, FirstBandStrainIsTheFirstRowReachingTheCrushedFraction) {

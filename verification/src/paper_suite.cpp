@@ -264,23 +264,39 @@ double strain_of_minimum_after_peak(const CaseResult& r) {
   return low == q.end() ? NAN : 100.0 * strain[std::size_t(low - q.begin())];
 }
 
-// The pattern of the first snapshot of an SPH run that `holds`, if any.
-template <class Holds>
-std::optional<BandPattern> first_snapshot_pattern(const fs::path& run_dir, Holds holds) {
+// The first snapshot of an SPH run, in order, whose specimen particles give a `read`ing (of the
+// particles and Δ) that `holds`: that reading and the snapshot's γ_a, if any.
+template <class Read, class Holds>
+auto first_snapshot_reading(const fs::path& run_dir, Read read, Holds holds)
+    -> std::optional<std::pair<decltype(read(Particles{}, 0.0)), double>> {
   const double spacing = scene::load_scene(run_dir / "scene.toml").sph->spacing;
   const io::Hdf5File h5(run_dir / "particles.h5", io::Hdf5File::Mode::read);
   for (const std::string& group : snapshot_groups(h5)) {
-    const Particles p = specimen(read_snapshot(h5, group).all);
-    const BandPattern b = band_pattern(p.x, p.y, p.damage, spacing);
-    if (holds(b)) return b;
+    const Snapshot s = read_snapshot(h5, group);
+    auto reading = read(specimen(s.all), spacing);
+    if (holds(reading)) return std::pair{std::move(reading), s.axial_strain};
   }
   return std::nullopt;
+}
+
+// The band pattern of the first snapshot of an SPH run that `holds`, if any.
+template <class Holds>
+std::optional<BandPattern> first_snapshot_pattern(const fs::path& run_dir, Holds holds) {
+  const auto read = [](const Particles& p, double spacing) { return band_pattern(p.x, p.y, p.damage, spacing); };
+  const auto found = first_snapshot_reading(run_dir, read, holds);
+  return found ? std::optional<BandPattern>(found->first) : std::nullopt;
 }
 
 }  // namespace
 
 std::optional<BandPattern> crossing_pattern(const fs::path& run_dir) {
   return first_snapshot_pattern(run_dir, [](const BandPattern& p) { return p.mode != "no band" && p.crosses_specimen; });
+}
+
+double second_band_strain(const fs::path& run_dir) {
+  const auto read = [](const Particles& p, double spacing) { return conjugate_bands(p.x, p.y, p.damage, spacing); };
+  const auto found = first_snapshot_reading(run_dir, read, [](const ConjugateBands& c) { return c.bands.size() == 2; });
+  return found ? found->second : -1.0;
 }
 
 namespace {
@@ -304,6 +320,10 @@ double onset_pct(const CaseResult& r) {
   const double first = first_band_strain(r.dir / "curve.csv");
   return first < 0.0 ? NAN : 100.0 * first;
 }
+double second_band_pct(const CaseResult& r) {
+  const double second = second_band_strain(r.dir);
+  return second < 0.0 ? NAN : 100.0 * second;
+}
 
 void score_tuffeau(Card& card, const PaperFigures& paper) {
   const auto& m = paper.tuffeau_modes;
@@ -320,6 +340,8 @@ void score_tuffeau(Card& card, const PaperFigures& paper) {
               b2.first_band_pct, onset_pct, std::nullopt, ToleranceKind::onset_strain);
   card.add_of(low, "Tuffeau -2.5 MPa: band angle from the horizontal when it has crossed the specimen [deg]", b2.source,
               b2.band_angle_deg, crossing_angle, std::nullopt, ToleranceKind::angle);
+  card.add_of(low, "Tuffeau -2.5 MPa: second band (two straight bands in a snapshot) at gamma_a [%]", b2.source,
+              b2.second_band_pct, second_band_pct, std::nullopt, ToleranceKind::onset_strain);
   card.add_of(low, "Tuffeau -2.5 MPa: q minimum after the peak at gamma_a [%]", b2.source, b2.q_minimum_pct,
               strain_of_minimum_after_peak, fem_value(low_fem, strain_of_minimum_after_peak), ToleranceKind::onset_strain);
   const auto& b4 = paper.tuffeau_bands_4p0;
@@ -610,8 +632,7 @@ SuiteReport paper_suite(const SuiteOptions& options) {
   r.lines.push_back(!o.fem                   ? "FEM column: empty, the FEM runs were left out (--no-fem)"
                     : options.tier == "quick" ? "FEM column: the deal.II reference of the Bentheim and Berea scenes at 1 mm elements"
                                               : "FEM column: the deal.II reference of the Bentheim, Berea and Tuffeau -2.5 MPa scenes at their [fem] mesh");
-  r.lines.push_back("not scored: the second Tuffeau band at -2.5 MPa (1.11 %: snapshots are 0.2 % apart), the heterogeneous "
-                    "runs (the paper gives no number; see their sheets)");
+  r.lines.push_back("not scored: the heterogeneous runs (the paper gives no number; see their sheets)");
   if (!not_run.empty()) {
     std::string line = "not run (--collect: not in the cache finished):";
     for (const std::string& tag : not_run) line += " " + tag;

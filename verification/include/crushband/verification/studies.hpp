@@ -97,6 +97,11 @@ BandPattern band_pattern(std::span<const double> x, std::span<const double> y, s
 // have crushed the whole specimen, so the end field reads another stage of the test.
 std::optional<BandPattern> crossing_pattern(const std::filesystem::path& run_dir);
 
+// γ_a of an SPH run's first snapshot whose specimen holds two straight bands (conjugate_bands in
+// band_angles.hpp: the second outside the first's crushed zone, at least a quarter its size), or
+// −1. The paper's second −2.5 MPa band (§4.3, Fig. 10) starts at 1.11 %, 0.02 % after the first.
+double second_band_strain(const std::filesystem::path& run_dir);
+
 // The paper's mode names (cases/paper/figures.toml: tuffeau.modes, bentheim.grading_index) in
 // band_pattern's words; a band "in" or "through the neck" is horizontal.
 std::string mode_category(const std::string& paper_mode);
