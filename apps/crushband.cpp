@@ -392,7 +392,7 @@ void add_verify(CLI::App& app, VerifyCommand& c, CLI::App*& sub) {
       ->check(CLI::IsMember({"quick", "full"}));
   sub->add_flag("--collect", c.options.collect, "paper suite: score the runs the cache holds finished and make none; "
                                                "the rows of the others read 'not run'");
-  sub->add_flag("--no-fem", c.no_fem, "paper suite: leave out the FEM runs (about 1.3 hours of one core in the "
+  sub->add_flag("--no-fem", c.no_fem, "paper suite: leave out the FEM runs (about 1.6 hours of one core in the "
                                            "full tier); the scorecard's FEM cells stay empty");
   sub->add_option("--jobs", c.options.jobs, "solver runs at once, each a child process with cores/N threads (default 1: "
                                             "one after the other in this process)")
