@@ -268,14 +268,14 @@ class RunOutputs {
         crushed_interval_(scene.sph->output_crushed_interval),
         last_row_(o.resume ? solver.step_count() : -1),
         last_snapshot_(last_row_),
-        crushed_at_snapshot_(o.resume ? solver.measures().crushed_fraction : 0.0) {
+        crushed_at_snapshot_(o.resume ? solver.crushed_fraction() : 0.0) {
     if (o.resume && !scene.geometry.plate) summarise_kept_curve(o.out / "curve.csv", summary);
   }
 
   // [sph] output_crushed_interval: the crushed fraction has grown by it since the last snapshot
-  // (a resumed run's checkpoint is its last snapshot). Measured only where the scene asks for it.
+  // (a resumed run's checkpoint is its last snapshot). Counted, each step, only where the scene asks for it.
   bool crushing_snapshot_due(const Solver& solver) const {
-    return crushed_interval_ > 0.0 && solver.measures().crushed_fraction >= crushed_at_snapshot_ + crushed_interval_;
+    return crushed_interval_ > 0.0 && solver.crushed_fraction() >= crushed_at_snapshot_ + crushed_interval_;
   }
 
   // A curve row with the summary's peak and largest E_kin/W_ext; with `snapshot`, also the

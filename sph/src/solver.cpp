@@ -457,12 +457,17 @@ void Solver::add_up_energies_and_advance() {
   ++step_;
 }
 
+double Solver::crushed_fraction() const {
+  long crushed = 0;
+  for (long i = 0; i < long(p_.domain); ++i) crushed += p_.state[i].damage >= 0.5;
+  return p_.domain ? double(crushed) / double(p_.domain) : 0.0;
+}
+
 Measures Solver::measures() const {
   Measures m;
   const int domain = int(p_.domain);
   const double width = specimen_.width, sigma_c = scene_.loading.confining;
   double top = 0.0, bottom = 0.0, kinetic = 0.0, q = 0.0, elastic = 0.0;
-  long crushed = 0;
   for (int i = 0; i < domain; ++i) {
     top += top_force_[i];
     bottom += bottom_force_[i];
@@ -470,9 +475,8 @@ Measures Solver::measures() const {
     elastic += p_.mass[i] / p_.rho[i] * stored_energy(p_.state[i]);
     q += material::von_mises(p_.stress[i]);
     m.max_damage = std::max(m.max_damage, p_.state[i].damage);
-    crushed += p_.state[i].damage >= 0.5;
   }
-  m.crushed_fraction = domain ? double(crushed) / domain : 0.0;
+  m.crushed_fraction = crushed_fraction();
   for (const int i : specimen_.tip) m.tip_deflection += p_.x(1, i) / double(specimen_.tip.size());
   m.axial_strain = axial_strain_;
   m.axial_force = top + sigma_c * width;

@@ -92,6 +92,7 @@ class Solver {
   double smoothing_length() const { return kernel_.h(); }
   long steps_to_finish() const;
   Measures measures() const;
+  double crushed_fraction() const;  // share of the specimen's particles with d ≥ 0.5
   // The explicit gradient form (Eq. 33) multiplies the particle-scale checkerboard mode of the
   // initial lattice by 1 + l²λ_i (λ_i the Morris operator's value for it at particle i, about
   // −2.9/Δ² at k_h = 1.5): the smallest over the domain. Below 0 the step flips particle noise,
