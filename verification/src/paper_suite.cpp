@@ -309,7 +309,7 @@ double first_band_angle(const CaseResult& r) {
 
 std::string crossing_mode(const CaseResult& r) {
   const auto b = crossing_pattern(r.dir);
-  return b ? b->mode : "no band crosses the specimen";
+  return b ? b->mode : no_crossing_mode;
 }
 double crossing_angle(const CaseResult& r) {
   const auto b = crossing_pattern(r.dir);

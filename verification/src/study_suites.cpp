@@ -272,7 +272,7 @@ TuffeauScore score_tuffeau_series(const Reading& reading, const ReadingsContext&
     const CaseResult c = run_case(tuffeau_case(scene, reading), o);
     const std::optional<BandPattern> crossed = crossing_pattern(c.dir);  // the paper's modes are of that stage
     const BandPattern b = crossed.value_or(BandPattern{});
-    const std::string mode = crossed ? b.mode : "no band crosses the specimen";
+    const std::string mode = crossed ? b.mode : no_crossing_mode;
     const auto cell = [&](double v) { return crossed ? number(v, 3) : std::string(); };
     const double first = first_band_strain(c.dir / "curve.csv");
     const bool match = mode == mode_category(ctx.paper_mode[k]);

@@ -96,6 +96,8 @@ BandPattern band_pattern(std::span<const double> x, std::span<const double> y, s
 // the compaction zones spread towards the platens (§4.3, on Fig. 12), and at 4 % both solvers
 // have crushed the whole specimen, so the end field reads another stage of the test.
 std::optional<BandPattern> crossing_pattern(const std::filesystem::path& run_dir);
+// The mode a run reads when crossing_pattern finds none.
+inline constexpr const char* no_crossing_mode = "no band crosses the specimen";
 
 // γ_a of an SPH run's first snapshot whose specimen holds two straight bands (conjugate_bands in
 // band_angles.hpp: the second outside the first's crushed zone, at least a quarter its size), or
