@@ -5,7 +5,8 @@ add_library(fem_reference
   src/gradient_damage.cpp
   src/run.cpp
   src/checkpoint.cpp
-  src/tangent_factorisation.cpp)
+  src/umfpack_factorisation.cpp
+  src/petsc_factorisation.cpp)
 add_library(crushband::fem_reference ALIAS fem_reference)
 crushband_package_library(fem_reference)
 target_include_directories(fem_reference SYSTEM PRIVATE ${DEAL_II_INCLUDE_DIRS})

@@ -71,7 +71,8 @@ crushband_test(fem_tests fem/fem_test.cpp fem/dynamics_test.cpp)
 target_link_libraries(fem_tests PRIVATE fem_reference)
 target_compile_definitions(fem_tests PRIVATE CRUSHBAND_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
-# The FEM's private UMFPACK wrapper, tested on a deal.II pattern (so with deal.II's headers).
+# The FEM's private linear solvers (UMFPACK, MUMPS, GMRES + BoomerAMG), tested on a deal.II pattern
+# (so with deal.II's headers).
 crushband_test(fem_factorisation_tests fem/tangent_factorisation_test.cpp)
 target_include_directories(fem_factorisation_tests SYSTEM PRIVATE ${DEAL_II_INCLUDE_DIRS})
 target_include_directories(fem_factorisation_tests PRIVATE ${PROJECT_SOURCE_DIR}/fem_reference/src)

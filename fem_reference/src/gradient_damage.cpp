@@ -1,5 +1,6 @@
 // The deal.II side of the FEM reference, in the phases of deal.II's step-44: setup (mesh, dofs,
-// history), assemble (residual and consistent tangent of the coupled system), solve (UMFPACK),
+// history), assemble (residual and consistent tangent of the coupled system), solve ([fem]
+// linear_solver: UMFPACK, MUMPS, or GMRES with BoomerAMG),
 // output. Equation numbers refer to docs/model.md §5.
 #include "crushband/fem/gradient_damage.hpp"
 
@@ -217,8 +218,8 @@ struct GradientDamageSolver::Impl {
   void apply_platen_displacement(double uy);  // the predictor and the platens' values
   bool line_search(const Vector<double>& step, Convergence& c, NewtonReport& report);  // backtracking
   Convergence residual_norms() const;         // ‖R_u‖, ‖R_ε̄‖ of the free dofs
-  bool factorise(NewtonReport& report);       // UMFPACK of the tangent
-  void solve_increment(Vector<double>& x);    // K⁻¹x, constrained dofs set
+  bool factorise(NewtonReport& report);       // of the tangent, by [fem] linear_solver
+  bool solve_increment(Vector<double>& x, NewtonReport& report);  // K⁻¹x, constrained dofs set
 
   // Path controls: the platen displacement an unknown, one scalar constraint
   NewtonReport newton_constrained(bool dissipation, double target);  // dissipation or neck control
@@ -290,7 +291,8 @@ struct GradientDamageSolver::Impl {
   AffineConstraints<double> hanging, increment_constraints;
   SparsityPattern sparsity;
   SparseMatrix<double> tangent;
-  TangentFactorisation factorisation;  // of `tangent`, its symbolic analysis kept for the run
+  // Of `tangent`, by [fem] linear_solver, what depends on the pattern alone kept for the run.
+  std::unique_ptr<TangentFactorisation> factorisation = make_tangent_factorisation(settings);
   // The tangent without constraints, for the derivatives of the platen reaction that the
   // dissipation control needs, and the indicator of the top platen's u_y dofs.
   SparsityPattern full_sparsity;
@@ -811,7 +813,7 @@ NewtonReport GradientDamageSolver::Impl::newton(double uy) {
     }
     if (!factorise(report)) return report;
     Vector<double> increment(residual);
-    solve_increment(increment);
+    if (!solve_increment(increment, report)) return report;
     if (!line_search(increment, c, report)) return report;
     c.record(report, it);
     if (c.within(settings.newton_tolerance)) {
@@ -891,26 +893,32 @@ GradientDamageSolver::Impl::Convergence GradientDamageSolver::Impl::residual_nor
   return c;
 }
 
-// UMFPACK of the constrained tangent; a singular one ends the Newton loop with its diagnostic.
+// The constrained tangent factorised (or GMRES's preconditioner set up); a singular one ends the
+// Newton loop with its diagnostic.
 bool GradientDamageSolver::Impl::factorise(NewtonReport& report) {
   TimerOutput::Scope phase(timer, "factorisation");
   try {
-    factorisation.factorise(tangent);
+    factorisation->factorise(tangent);
   } catch (const std::exception& e) {
-    report.failure = std::string("singular tangent (UMFPACK): ") + e.what();
+    report.failure = "singular tangent (" + factorisation->name() + "): " + e.what();
     return false;
   }
   return true;
 }
 
-// x = K⁻¹x with the last factorisation, then the constrained dofs of the increment set.
-void GradientDamageSolver::Impl::solve_increment(Vector<double>& x) {
-  {
+// x = K⁻¹x with the last factorisation, then the constrained dofs of the increment set; an
+// iterative solve short of its tolerance ends the Newton loop with its diagnostic.
+bool GradientDamageSolver::Impl::solve_increment(Vector<double>& x, NewtonReport& report) {
+  try {
     TimerOutput::Scope phase(timer, "solve");
-    factorisation.solve(x);
+    factorisation->solve(x);
+  } catch (const std::exception& e) {
+    report.failure = e.what();
+    return false;
   }
   TimerOutput::Scope phase(timer, "constraints");
   increment_constraints.distribute(x);
+  return true;
 }
 
 // Path-following steps: the platen displacement λ becomes an unknown and one scalar constraint
@@ -973,11 +981,11 @@ bool GradientDamageSolver::Impl::bordered_step(bool dissipation, double g, doubl
   Vector<double>& x2 = bordered[3];
   full_tangent.vmult(k, top_indicator);  // ∂R/∂λ
   x1 = residual;
-  solve_increment(x1);
+  if (!solve_increment(x1, report)) return false;
   x2 = k;
   x2 *= -1.0;
   increment_constraints.set_zero(x2);
-  solve_increment(x2);
+  if (!solve_increment(x2, report)) return false;
   double ga_x1, ga_x2, g_lambda;
   if (dissipation) {
     full_tangent.Tvmult(h, top_indicator);  // ∂F/∂a
@@ -1351,7 +1359,7 @@ std::string GradientDamageSolver::phase_table() const {
   char line[160];
   std::snprintf(line, sizeof line, "of assembly: material update %.3g s in %lu point updates (summed over threads)\n",
                 m.material_seconds, m.material_updates);
-  return m.timer_text.str() + line + m.factorisation.describe();
+  return m.timer_text.str() + line + m.factorisation->describe();
 }
 
 void GradientDamageSolver::timed(const std::string& phase, const std::function<void()>& work) const {

@@ -17,6 +17,7 @@
 #include "crushband/io/gnuplot.hpp"
 #include "crushband/io/interrupt.hpp"
 #include "crushband/material/energy.hpp"
+#include "parallel_runtime.hpp"
 
 namespace crushband::fem {
 
@@ -228,6 +229,8 @@ void show_progress(long steps, double strain, int iterations, double load_step) 
 // The run in its folder: the solver, its curve, VTU series and checkpoints, load step by load step.
 RunSummary run_in_folder(const scene::Scene& scene, const RunOptions& o) {
   const auto start = clock::now();
+  // PETSc, when the scene's solver is one of its own, starts first: it resets the signal handlers.
+  if (scene.fem && scene.fem->linear_solver != scene::LinearSolver::umfpack) start_parallel_runtime();
   // From the start, so that a signal during the setup still ends in a checkpoint.
   std::optional<io::InterruptGuard> interrupt(std::in_place);
   set_threads(o.threads);

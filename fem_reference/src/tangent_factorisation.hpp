@@ -1,50 +1,39 @@
 #pragma once
-// UMFPACK on a sparsity pattern that stays fixed for the whole run: the symbolic analysis (the
-// fill-reducing ordering, which reads only the pattern) is done once, the numeric factorisation
-// at every Newton iteration. deal.II's SparseDirectUMFPACK repeats both each time. The arrays
-// are the ones it builds (rows sorted, the CSR matrix solved as UMFPACK's Aᵀ). The ordering is
-// UMFPACK's "best" (AMD, METIS and CHOLMOD's nested dissection tried, the best kept), not its
-// default AMD: on the Tuffeau pattern AMD stays best at 2 mm (22578 dofs), while METIS's nested
-// dissection needs 2.2x fewer flops at 1 mm (89253 dofs) and 2.7x fewer at 0.5 mm (354903);
-// the extra orderings cost seconds, once per run.
+// The linear solver of the Newton iterations, [fem] linear_solver: the tangent is factorised (or
+// its preconditioner set up) once per iteration and then solved for one or more right-hand sides
+// (the bordered Newton of the path controls solves two). The sparsity pattern stays that of the
+// first call for the whole run, so what depends on it alone is done once.
 #include <deal.II/lac/sparse_matrix.h>
 #include <deal.II/lac/vector.h>
 
-#include <array>
+#include <memory>
 #include <string>
-#include <vector>
 
-#include <umfpack.h>
+#include "crushband/scene/scene.hpp"
 
 namespace crushband::fem {
 
 class TangentFactorisation {
  public:
-  TangentFactorisation();
-  ~TangentFactorisation();
-  TangentFactorisation(const TangentFactorisation&) = delete;
-  TangentFactorisation& operator=(const TangentFactorisation&) = delete;
-
-  // LU of `matrix`, whose pattern must be the one of the first call. Throws std::runtime_error
-  // with UMFPACK's status when the matrix is singular.
-  void factorise(const dealii::SparseMatrix<double>& matrix);
-  // x = A⁻¹ b in place, with the last factorisation.
-  void solve(dealii::Vector<double>& rhs_and_solution) const;
-  // The last factorisation's size and ordering, for the run's phase table.
-  std::string describe() const;
-
- private:
-  void analyse(const dealii::SparsityPattern& pattern);
-  void free_numeric();
-
-  // The pattern, rows sorted by column; sorted_position[k]: where the k-th stored entry goes.
-  std::vector<SuiteSparse_long> row_start, column;
-  std::vector<std::size_t> sorted_position;
-  std::vector<double> value;
-  std::array<double, UMFPACK_CONTROL> control{};
-  std::array<double, UMFPACK_INFO> info{};
-  void* symbolic = nullptr;
-  void* numeric = nullptr;
+  virtual ~TangentFactorisation() = default;
+  // Of `matrix`, whose pattern must be that of the first call. Throws std::runtime_error whose
+  // message says "singular" when the matrix is.
+  virtual void factorise(const dealii::SparseMatrix<double>& matrix) = 0;
+  // x = A⁻¹ b in place with the last factorisation; throws std::runtime_error when an iterative
+  // solver does not reach its tolerance.
+  virtual void solve(dealii::Vector<double>& rhs_and_solution) = 0;
+  virtual std::string name() const = 0;  // "UMFPACK", "MUMPS", "GMRES + BoomerAMG"
+  // The last factorisation's size and cost (one line), for the run's phase table.
+  virtual std::string describe() const = 0;
 };
+
+// UMFPACK with its symbolic analysis kept for the run (umfpack_factorisation.cpp).
+std::unique_ptr<TangentFactorisation> make_umfpack_factorisation();
+// MUMPS's LU, or GMRES with BoomerAMG to the relative tolerance, through PETSc on one process
+// (petsc_factorisation.cpp); MPI and PETSc start on the first call (parallel_runtime.hpp).
+std::unique_ptr<TangentFactorisation> make_mumps_factorisation();
+std::unique_ptr<TangentFactorisation> make_gmres_amg_solver(double relative_tolerance);
+// The one [fem] linear_solver asks for.
+std::unique_ptr<TangentFactorisation> make_tangent_factorisation(const scene::FemSettings& settings);
 
 }  // namespace crushband::fem

@@ -114,6 +114,10 @@ FemSettings read_fem(TableReader t, const Loading& loading) {
   f.spectral_radius = t.number("rho_infinity", Range::closed(0.0, 1.0), f.spectral_radius);
   f.plastic_driver = t.enumeration<PlasticDriver>(
       "plastic_driver", {{"implicit", PlasticDriver::implicit}, {"lagged", PlasticDriver::lagged}});
+  f.linear_solver = t.enumeration<LinearSolver>("linear_solver", {{"mumps", LinearSolver::mumps},
+                                                                   {"umfpack", LinearSolver::umfpack},
+                                                                   {"gmres_amg", LinearSolver::gmres_amg}});
+  f.linear_tolerance = t.number("linear_tolerance", {0.0, 1e-3, true, false}, f.linear_tolerance);
   if (f.dynamics == FemDynamics::implicit && f.control != PathControl::displacement)
     t.fail("control", f.control == PathControl::neck ? "\"neck\"" : "\"dissipation\"",
            "must be \"displacement\" with dynamics = \"implicit\" (the platen moves in time; the path controls are "

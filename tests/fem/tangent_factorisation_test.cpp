@@ -1,4 +1,5 @@
-// TangentFactorisation (fem_reference/src): UMFPACK with the symbolic analysis kept for the run.
+// The FEM's linear solvers (fem_reference/src/tangent_factorisation.hpp, [fem] linear_solver):
+// UMFPACK with its symbolic analysis kept for the run, MUMPS and GMRES + BoomerAMG through PETSc.
 // A finite-element pattern (Q2² × Q1, the FEM's element) with unsymmetric, diagonally dominant
 // values, so the exact solution is known and the system well conditioned (cond ≲ 10).
 #include <gtest/gtest.h>
@@ -13,12 +14,15 @@
 #include <deal.II/lac/dynamic_sparsity_pattern.h>
 
 #include <cmath>
+#include <functional>
+#include <memory>
 #include <random>
 
 #include "tangent_factorisation.hpp"
 
 using namespace dealii;
 using crushband::fem::TangentFactorisation;
+namespace fem = crushband::fem;
 
 namespace {
 
@@ -63,32 +67,58 @@ double solution_error(TangentFactorisation& lu, const SparseMatrix<double>& a, s
 
 }  // namespace
 
-// Solves to round-off (‖x − x_exact‖∞ < 1e-12 at cond ≲ 10), and again after new values on the
-// same pattern, which reuse the first call's symbolic analysis and its sorted entry positions.
-TEST(TangentFactorisation, SolvesAFiniteElementSystemAndItsRefactorisationWithNewValues) {
+struct Backend {
+  const char* name;
+  std::function<std::unique_ptr<TangentFactorisation>()> make;
+  // ‖x − x_exact‖∞ bound at cond ≲ 10: round-off for the LUs; for GMRES, stopped at a relative
+  // residual of 1e-12, cond · 1e-12 · ‖x‖₂ with ‖x‖₂ ≤ √n ≈ 40.
+  double error_bound;
+  friend void PrintTo(const Backend& b, std::ostream* os) { *os << b.name; }
+};
+
+class LinearSolver : public testing::TestWithParam<Backend> {};
+
+// Solves a x = b, and again after new values on the same pattern, which reuse the first call's
+// analysis of the pattern (UMFPACK's sorted entries and ordering, PETSc's matrix).
+TEST_P(LinearSolver, SolvesAFiniteElementSystemAndItsRefactorisationWithNewValues) {
   FiniteElementPattern fe;
   SparseMatrix<double> a(fe.pattern);
   std::mt19937 random(2026);
-  TangentFactorisation lu;
+  const auto lu = GetParam().make();
   fill_diagonally_dominant(a, random);
-  EXPECT_LT(solution_error(lu, a, random), 1e-12);
+  EXPECT_LT(solution_error(*lu, a, random), GetParam().error_bound);
   fill_diagonally_dominant(a, random);
-  EXPECT_LT(solution_error(lu, a, random), 1e-12);
-  EXPECT_NE(lu.describe().find("LU of " + std::to_string(a.m()) + " rows"), std::string::npos) << lu.describe();
+  EXPECT_LT(solution_error(*lu, a, random), GetParam().error_bound);
+  EXPECT_NE(lu->describe().find(std::to_string(a.m())), std::string::npos) << lu->describe();
 }
 
-// A zero row is reported as singular, not solved.
-TEST(TangentFactorisation, ASingularMatrixThrowsNamingIt) {
+// A zero row is reported, not solved: as singular by the LUs, and by GMRES as singular or as short
+// of its tolerance.
+TEST_P(LinearSolver, ASingularMatrixThrowsNamingIt) {
   FiniteElementPattern fe;
   SparseMatrix<double> a(fe.pattern);
   std::mt19937 random(7);
   fill_diagonally_dominant(a, random);
   for (auto e = a.begin(3); e != a.end(3); ++e) e->value() = 0.0;
-  TangentFactorisation lu;
+  const auto lu = GetParam().make();
+  const bool iterative = lu->name().find("GMRES") != std::string::npos;
   try {
-    lu.factorise(a);
-    FAIL() << "a matrix with a zero row factorised";
+    lu->factorise(a);
+    Vector<double> x(a.m());
+    x = 1.0;
+    lu->solve(x);
+    FAIL() << "a matrix with a zero row was solved by " << lu->name();
   } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("singular"), std::string::npos) << e.what();
+    const std::string what = e.what();
+    EXPECT_TRUE(what.find("singular") != std::string::npos ||
+                (iterative && what.find("linear_tolerance") != std::string::npos))
+        << what;
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(
+    Backends, LinearSolver,
+    testing::Values(Backend{"umfpack", fem::make_umfpack_factorisation, 1e-12},
+                    Backend{"mumps", fem::make_mumps_factorisation, 1e-12},
+                    Backend{"gmres_amg", [] { return fem::make_gmres_amg_solver(1e-12); }, 1e-10}),
+    [](const testing::TestParamInfo<Backend>& info) { return std::string(info.param.name); });

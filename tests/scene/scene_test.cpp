@@ -54,6 +54,8 @@ TEST(Scene, DefaultSceneReadsAsTheModelDescribesIt) {
   EXPECT_EQ(load_scene(fs::path(CRUSHBAND_SOURCE_DIR) / "cases" / "tuffeau_4p0.toml").sph->output_crushed_interval, 0.02);
   ASSERT_TRUE(s.fem);
   EXPECT_EQ(s.fem->degree_displacement, 2);
+  EXPECT_EQ(s.fem->linear_solver, LinearSolver::mumps);
+  EXPECT_EQ(s.fem->linear_tolerance, 1e-10);
   EXPECT_NE(s.text.find("[geometry]"), std::string::npos);
 }
 
@@ -79,6 +81,11 @@ TEST(Scene, BadScenesAreRejectedWithTheKeyAndRange) {
   has(error_of(base + "[fem]\nelement_size = 1e-3\ndynamics = \"sideways\"\n"), "fem.dynamics");
   has(error_of(base + "[fem]\nelement_size = 1e-3\ndynamics = \"sideways\"\n"), "quasi_static");
   has(error_of(base + "[fem]\nelement_size = 1e-3\nplastic_driver = \"staggered\"\n"), "fem.plastic_driver");
+  has(error_of(base + "[fem]\nelement_size = 1e-3\nlinear_solver = \"pardiso\"\n"),
+      "'fem.linear_solver' = \"pardiso\"");
+  has(error_of(base + "[fem]\nelement_size = 1e-3\nlinear_solver = \"pardiso\"\n"), "\"mumps\", \"umfpack\", \"gmres_amg\"");
+  has(error_of(base + "[fem]\nelement_size = 1e-3\nlinear_tolerance = 0.0\n"),
+      "'fem.linear_tolerance' = 0: must be in (0, 0.001]");
   has(error_of(base + "[fem]\nelement_size = 1e-3\ndynamics = \"implicit\"\nrho_infinity = -0.5\n"),
       "fem.rho_infinity' = -0.5: must be in [0, 1]");
   has(error_of(base + "[fem]\nelement_size = 1e-3\ndynamics = \"implicit\"\ncontrol = \"neck\"\n"), "fem.control");

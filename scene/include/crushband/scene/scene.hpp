@@ -76,6 +76,10 @@ enum class PathControl { displacement, dissipation, neck };
 // The FEM's problem: quasi-static equilibrium, or the dynamic one the SPH solves (inertia with the
 // SPH's time scaling), integrated implicitly by generalized-α (docs/model.md §5).
 enum class FemDynamics { quasi_static, implicit };
+// The linear solver of each Newton iteration (docs/model.md §5): MUMPS's LU through PETSc,
+// UMFPACK's LU (one process only), or PETSc's GMRES preconditioned by Hypre's BoomerAMG (to
+// linear_tolerance).
+enum class LinearSolver { mumps, umfpack, gmres_amg };
 
 struct FemSettings {
   double element_size = 0.0;   // [m]
@@ -89,6 +93,8 @@ struct FemSettings {
   FemDynamics dynamics = FemDynamics::quasi_static;
   double spectral_radius = 0.8;  // ρ∞ of generalized-α, in [0, 1]: 1 keeps every frequency, 0 damps the highest at once
   PlasticDriver plastic_driver = PlasticDriver::implicit;
+  LinearSolver linear_solver = LinearSolver::mumps;
+  double linear_tolerance = 1e-10;  // GMRES's residual relative to the right-hand side's
 };
 
 struct OutputSettings {

@@ -1,32 +1,72 @@
-#include "tangent_factorisation.hpp"
-
+// UMFPACK on a sparsity pattern that stays fixed for the whole run: the symbolic analysis (the
+// fill-reducing ordering, which reads only the pattern) is done once, the numeric factorisation
+// at every Newton iteration. deal.II's SparseDirectUMFPACK repeats both each time. The arrays
+// are the ones it builds (rows sorted, the CSR matrix solved as UMFPACK's Aᵀ). The ordering is
+// UMFPACK's "best" (AMD, METIS and CHOLMOD's nested dissection tried, the best kept), not its
+// default AMD: on the Tuffeau pattern AMD stays best at 2 mm (22578 dofs), while METIS's nested
+// dissection needs 2.2x fewer flops at 1 mm (89253 dofs) and 2.7x fewer at 0.5 mm (354903);
+// the extra orderings cost seconds, once per run.
 #include <algorithm>
+#include <array>
 #include <cstdio>
 #include <numeric>
 #include <stdexcept>
 #include <string>
+#include <vector>
+
+#include <umfpack.h>
+
+#include "tangent_factorisation.hpp"
 
 namespace crushband::fem {
 
 using namespace dealii;
 
-TangentFactorisation::TangentFactorisation() {
+namespace {
+
+class UmfpackFactorisation final : public TangentFactorisation {
+ public:
+  UmfpackFactorisation();
+  ~UmfpackFactorisation() override;
+  UmfpackFactorisation(const UmfpackFactorisation&) = delete;
+  UmfpackFactorisation& operator=(const UmfpackFactorisation&) = delete;
+
+  void factorise(const SparseMatrix<double>& matrix) override;
+  void solve(Vector<double>& rhs_and_solution) override;
+  std::string name() const override { return "UMFPACK"; }
+  std::string describe() const override;
+
+ private:
+  void analyse(const SparsityPattern& pattern);
+  void free_numeric();
+
+  // The pattern, rows sorted by column; sorted_position[k]: where the k-th stored entry goes.
+  std::vector<SuiteSparse_long> row_start, column;
+  std::vector<std::size_t> sorted_position;
+  std::vector<double> value;
+  std::array<double, UMFPACK_CONTROL> control{};
+  std::array<double, UMFPACK_INFO> info{};
+  void* symbolic = nullptr;
+  void* numeric = nullptr;
+};
+
+UmfpackFactorisation::UmfpackFactorisation() {
   umfpack_dl_defaults(control.data());
   control[UMFPACK_ORDERING] = UMFPACK_ORDERING_BEST;
 }
 
-TangentFactorisation::~TangentFactorisation() {
+UmfpackFactorisation::~UmfpackFactorisation() {
   free_numeric();
   if (symbolic) umfpack_dl_free_symbolic(&symbolic);
 }
 
-void TangentFactorisation::free_numeric() {
+void UmfpackFactorisation::free_numeric() {
   if (numeric) umfpack_dl_free_numeric(&numeric);
   numeric = nullptr;
 }
 
 // deal.II stores the diagonal first in each row; UMFPACK wants the columns ascending.
-void TangentFactorisation::analyse(const SparsityPattern& pattern) {
+void UmfpackFactorisation::analyse(const SparsityPattern& pattern) {
   const auto n = pattern.n_rows();
   row_start.assign(n + 1, 0);
   column.resize(pattern.n_nonzero_elements());
@@ -49,7 +89,7 @@ void TangentFactorisation::analyse(const SparsityPattern& pattern) {
   }
 }
 
-void TangentFactorisation::factorise(const SparseMatrix<double>& matrix) {
+void UmfpackFactorisation::factorise(const SparseMatrix<double>& matrix) {
   const bool first = !symbolic;
   if (first) analyse(matrix.get_sparsity_pattern());
   std::size_t k = 0;
@@ -72,14 +112,14 @@ void TangentFactorisation::factorise(const SparseMatrix<double>& matrix) {
   }
 }
 
-void TangentFactorisation::solve(Vector<double>& x) const {
+void UmfpackFactorisation::solve(Vector<double>& x) {
   const Vector<double> b(x);
   const auto status = umfpack_dl_solve(UMFPACK_At, row_start.data(), column.data(), value.data(), x.begin(), b.begin(),
                                        numeric, control.data(), nullptr);
   if (status != UMFPACK_OK) throw std::runtime_error("umfpack_dl_solve returned status " + std::to_string(status));
 }
 
-std::string TangentFactorisation::describe() const {
+std::string UmfpackFactorisation::describe() const {
   if (!symbolic) return "";
   const auto ordering = int(info[UMFPACK_ORDERING_USED]);
   const char* name = ordering == UMFPACK_ORDERING_AMD       ? "AMD"
@@ -91,5 +131,9 @@ std::string TangentFactorisation::describe() const {
                 long(row_start.size()) - 1, info[UMFPACK_LNZ] + info[UMFPACK_UNZ], info[UMFPACK_FLOPS], name);
   return line;
 }
+
+}  // namespace
+
+std::unique_ptr<TangentFactorisation> make_umfpack_factorisation() { return std::make_unique<UmfpackFactorisation>(); }
 
 }  // namespace crushband::fem

@@ -1,0 +1,201 @@
+// The PETSc linear solvers of [fem] linear_solver, on one process: MUMPS's LU (KSPPREONLY with
+// PCLU, as deal.II's SparseDirectMUMPS sets it up, but with the factorisation its own step so
+// that a singular tangent is caught there and both right-hand sides of a bordered step reuse
+// it), and GMRES right-preconditioned by BoomerAMG, converged on the true residual. PETSc keeps
+// the symbolic analysis while the nonzero pattern stays the same.
+#include <deal.II/base/index_set.h>
+#include <deal.II/base/mpi.h>
+#include <deal.II/base/multithread_info.h>
+#include <deal.II/lac/petsc_sparse_matrix.h>
+
+#include <petscksp.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "parallel_runtime.hpp"
+#include "tangent_factorisation.hpp"
+
+namespace crushband::fem {
+
+using namespace dealii;
+
+void start_parallel_runtime() {
+  static std::unique_ptr<Utilities::MPI::MPI_InitFinalize> runtime;
+  if (runtime) return;
+  static int argc = 1;
+  static char program[] = "crushband";
+  static char* arguments[] = {program, nullptr};
+  static char** argv = arguments;
+  runtime = std::make_unique<Utilities::MPI::MPI_InitFinalize>(argc, argv, MultithreadInfo::n_threads());
+}
+
+namespace {
+
+void check(PetscErrorCode code, const char* call) {
+  if (code != 0) throw std::runtime_error(std::string(call) + " returned PETSc error " + std::to_string(code));
+}
+
+// PETSc started before any member makes a PETSc object (the matrix wrapper makes one empty).
+struct RuntimeStarted {
+  RuntimeStarted() { start_parallel_runtime(); }
+};
+
+// The tangent copied into a PETSc matrix of the same pattern, and a KSP on it; the subclasses
+// choose the method.
+class PetscTangent : private RuntimeStarted, public TangentFactorisation {
+ public:
+  PetscTangent() {
+    check(KSPCreate(PETSC_COMM_SELF, &ksp), "KSPCreate");
+    check(KSPGetPC(ksp, &pc), "KSPGetPC");
+  }
+  ~PetscTangent() override {
+    KSPDestroy(&ksp);
+    VecDestroy(&rhs);
+    VecDestroy(&x);
+  }
+  PetscTangent(const PetscTangent&) = delete;
+  PetscTangent& operator=(const PetscTangent&) = delete;
+
+  void factorise(const SparseMatrix<double>& matrix) override {
+    copy_values(matrix);
+    check(KSPSetOperators(ksp, petsc_matrix, petsc_matrix), "KSPSetOperators");
+    check(KSPSetUp(ksp), "KSPSetUp");
+    PCFailedReason reason;
+    check(PCGetFailedReason(pc, &reason), "PCGetFailedReason");
+    if (reason != PC_NOERROR)
+      throw std::runtime_error(reason == PC_FACTOR_NUMERIC_ZEROPIVOT || reason == PC_FACTOR_STRUCT_ZEROPIVOT
+                                   ? std::string("the matrix is singular")
+                                   : "the set-up of " + name() + " failed (PETSc's PCFailedReason " +
+                                         std::to_string(int(reason)) + ")");
+  }
+
+  void solve(Vector<double>& rhs_and_solution) override {
+    PetscScalar* values;
+    check(VecGetArray(rhs, &values), "VecGetArray");
+    std::copy(rhs_and_solution.begin(), rhs_and_solution.end(), values);
+    check(VecRestoreArray(rhs, &values), "VecRestoreArray");
+    check(KSPSolve(ksp, rhs, x), "KSPSolve");
+    KSPConvergedReason reason;
+    check(KSPGetConvergedReason(ksp, &reason), "KSPGetConvergedReason");
+    if (reason < 0) throw std::runtime_error(failure(reason));
+    const PetscScalar* solution;
+    check(VecGetArrayRead(x, &solution), "VecGetArrayRead");
+    std::copy(solution, solution + rhs_and_solution.size(), rhs_and_solution.begin());
+    check(VecRestoreArrayRead(x, &solution), "VecRestoreArrayRead");
+  }
+
+ protected:
+  virtual std::string failure(KSPConvergedReason reason) const {
+    return name() + " did not solve (PETSc's KSPConvergedReason " + std::to_string(int(reason)) + ")";
+  }
+  KSP ksp = nullptr;
+  PC pc = nullptr;
+  PETScWrappers::MPI::SparseMatrix petsc_matrix;
+
+ private:
+  // The pattern on the first call, then the values row by row.
+  void copy_values(const SparseMatrix<double>& matrix) {
+    const auto n = matrix.m();
+    if (!rhs) {
+      const IndexSet all = complete_index_set(n);
+      petsc_matrix.reinit(all, all, matrix.get_sparsity_pattern(), PETSC_COMM_SELF);
+      check(VecCreateSeq(PETSC_COMM_SELF, PetscInt(n), &rhs), "VecCreateSeq");
+      check(VecDuplicate(rhs, &x), "VecDuplicate");
+    }
+    for (SparsityPattern::size_type row = 0; row < n; ++row) {
+      columns.clear();
+      values.clear();
+      for (auto entry = matrix.begin(row); entry != matrix.end(row); ++entry) {
+        columns.push_back(entry->column());
+        values.push_back(entry->value());
+      }
+      petsc_matrix.set(row, columns.size(), columns.data(), values.data(), false);
+    }
+    petsc_matrix.compress(VectorOperation::insert);
+  }
+  std::vector<PETScWrappers::MatrixBase::size_type> columns;
+  std::vector<PetscScalar> values;
+  Vec rhs = nullptr, x = nullptr;
+};
+
+class MumpsFactorisation final : public PetscTangent {
+ public:
+  MumpsFactorisation() {
+    check(KSPSetType(ksp, KSPPREONLY), "KSPSetType");
+    check(PCSetType(pc, PCLU), "PCSetType");
+    check(PCFactorSetMatSolverType(pc, MATSOLVERMUMPS), "PCFactorSetMatSolverType");
+  }
+  std::string name() const override { return "MUMPS"; }
+  // INFOG(29): entries in the factors; RINFOG(3): flops of the elimination.
+  std::string describe() const override {
+    Mat factor;
+    PetscInt entries = 0, rows = 0;
+    PetscReal flops = 0.0;
+    if (PCFactorGetMatrix(pc, &factor) != 0 || MatMumpsGetInfog(factor, 29, &entries) != 0 ||
+        MatMumpsGetRinfog(factor, 3, &flops) != 0 || MatGetSize(factor, &rows, nullptr) != 0)
+      return "";
+    char line[160];
+    std::snprintf(line, sizeof line, "factorisation: MUMPS LU of %ld rows, %.4g entries in L+U, %.4g flops\n",
+                  long(rows), double(entries), double(flops));
+    return line;
+  }
+};
+
+class GmresAmgSolver final : public PetscTangent {
+ public:
+  explicit GmresAmgSolver(double relative_tolerance) : tolerance(relative_tolerance) {
+    check(KSPSetType(ksp, KSPGMRES), "KSPSetType");
+    check(KSPSetPCSide(ksp, PC_RIGHT), "KSPSetPCSide");
+    check(KSPSetNormType(ksp, KSP_NORM_UNPRECONDITIONED), "KSPSetNormType");
+    check(KSPSetTolerances(ksp, tolerance, 0.0, PETSC_DEFAULT, max_iterations), "KSPSetTolerances");
+    check(PCSetType(pc, PCHYPRE), "PCSetType");
+    check(PCHYPRESetType(pc, "boomeramg"), "PCHYPRESetType");
+  }
+  std::string name() const override { return "GMRES + BoomerAMG"; }
+  std::string describe() const override {
+    PetscInt iterations = 0, rows = 0;
+    KSPGetIterationNumber(ksp, &iterations);
+    if (petsc_matrix.m() > 0) rows = PetscInt(petsc_matrix.m());
+    char line[160];
+    std::snprintf(line, sizeof line,
+                  "linear solver: GMRES + BoomerAMG on %ld rows to %.3g relative, %ld iterations in the last solve\n",
+                  long(rows), tolerance, long(iterations));
+    return line;
+  }
+
+ private:
+  std::string failure(KSPConvergedReason reason) const override {
+    char line[200];
+    std::snprintf(line, sizeof line,
+                  "GMRES + BoomerAMG did not reach fem.linear_tolerance = %.3g in %d iterations (PETSc's "
+                  "KSPConvergedReason %d)",
+                  tolerance, max_iterations, int(reason));
+    return line;
+  }
+  static constexpr int max_iterations = 2000;
+  double tolerance;
+};
+
+}  // namespace
+
+std::unique_ptr<TangentFactorisation> make_mumps_factorisation() { return std::make_unique<MumpsFactorisation>(); }
+
+std::unique_ptr<TangentFactorisation> make_gmres_amg_solver(double relative_tolerance) {
+  return std::make_unique<GmresAmgSolver>(relative_tolerance);
+}
+
+std::unique_ptr<TangentFactorisation> make_tangent_factorisation(const scene::FemSettings& settings) {
+  switch (settings.linear_solver) {
+    case scene::LinearSolver::mumps: return make_mumps_factorisation();
+    case scene::LinearSolver::gmres_amg: return make_gmres_amg_solver(settings.linear_tolerance);
+    case scene::LinearSolver::umfpack: break;
+  }
+  return make_umfpack_factorisation();
+}
+
+}  // namespace crushband::fem
