@@ -165,24 +165,21 @@ int run_fem_run(const FemRunCommand& c, const Build& build) {
   const bool figures = s.output.figures && !c.a.no_figures;
   const auto r =
       fem::run(s, {out, figures, build.version, c.threads, c.verbose, resume, c.a.overwrite, build.commit});
+  const int code = r.interrupted ? io::exit_code_of_signal(r.signal_number) : r.stopped ? 5 : 0;
+  if (!r.first_process) return code;  // under mpirun the first process reports
   std::cout << (r.interrupted ? "interrupted" : r.stopped ? "stopped" : "finished") << ": " << s.name << " (FEM), "
             << r.cells << " cells, " << r.dofs << " dofs, " << r.steps << " load steps (" << r.cuts << " cuts), "
             << r.newton_iterations << " Newton iterations, gamma_a = " << 100.0 * r.final_strain << " %, "
-            << r.wall_seconds << " s\n"
+            << r.wall_seconds << " s" << (r.processes > 1 ? " on " + std::to_string(r.processes) + " processes" : "")
+            << "\n"
             << "peak q_d = " << r.peak_differential_stress * 1e-6 << " MPa at gamma_a = " << 100.0 * r.strain_at_peak
             << " %\n"
             << "wrote " << out.string() << "/{curve.csv, solution.pvd, solution_*.vtu, final_cells.csv, checkpoint"
             << (figures ? ", force_strain.png, final_state.png, each with its .pdf and .gp" : "") << "}\n"
             << r.phase_table;
-  if (r.interrupted) {
-    std::cout << "continue with: crushband fem --resume " << out.string() << "\n";
-    return io::exit_code_of_signal(r.signal_number);
-  }
-  if (r.stopped) {
-    std::cerr << "crushband: FEM stopped: " << r.diagnostic << " (the curve is kept)\n";
-    return 5;
-  }
-  return 0;
+  if (r.interrupted) std::cout << "continue with: crushband fem --resume " << out.string() << "\n";
+  if (r.stopped) std::cerr << "crushband: FEM stopped: " << r.diagnostic << " (the curve is kept)\n";
+  return code;
 }
 
 // crushband bench: SPH particle-steps per second, and the time of each phase of a step.

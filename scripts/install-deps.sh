@@ -13,6 +13,9 @@ packages=(
   # the assembly's.
   libopenblas0-serial
   libhdf5-openmpi-dev libopenmpi-dev
+  # mpirun, and the orted that a process started without it (a singleton) runs MPI through: the
+  # FEM's PETSc solvers start MPI in every run.
+  openmpi-bin
   libgtest-dev libgmock-dev libbenchmark-dev
   libtomlplusplus-dev libcli11-dev nlohmann-json3-dev
   gnuplot-nox

@@ -87,6 +87,8 @@ crushband_scene_script(e2e.fem_run fem_run.sh e2e 300)
 crushband_scene_script(e2e.run_integrity run_integrity.sh e2e 300)
 
 crushband_scene_script(e2e.fem_resume fem_resume.sh e2e 300)
+# The FEM on 2 MPI processes (mpirun) against 1, and checkpoints across the two.
+crushband_scene_script(e2e.fem_processes fem_processes.sh e2e 300)
 
 crushband_scene_script(e2e.study_jobs study_jobs.sh e2e 120)
 crushband_scene_script(e2e.paper_quick paper_quick.sh e2e 300)

@@ -73,10 +73,11 @@ std::string verified_archive(const std::filesystem::path& file) {
 
 void write_checkpoint(const std::filesystem::path& file, const scene::Scene& scene, const GradientDamageSolver& solver,
                       const RunProgress& progress) {
+  const std::string state = solver.committed_state();  // gathered from every process
+  if (!solver.first_process()) return;
   std::ostringstream bytes;
   {
     boost::archive::binary_oarchive archive(bytes);
-    const std::string state = solver.committed_state();
     archive << scene.text << progress << state;
   }
   const std::string archive = bytes.str();

@@ -1,9 +1,18 @@
 // The deal.II side of the FEM reference, in the phases of deal.II's step-44: setup (mesh, dofs,
 // history), assemble (residual and consistent tangent of the coupled system), solve ([fem]
-// linear_solver: UMFPACK, MUMPS, or GMRES with BoomerAMG),
-// output. Equation numbers refer to docs/model.md §5.
+// linear_solver: MUMPS, UMFPACK, or GMRES with BoomerAMG), output. Equation numbers refer to
+// docs/model.md §5.
+//
+// On N MPI processes (mpirun) the work is shared as in deal.II's step-17 and step-18: every
+// process holds the whole mesh, partitioned into N subdomains (partition_by_dofs); a process
+// keeps the quadrature history of its own cells only, assembles them, and owns a block of rows
+// of PETSc's distributed matrix, which MUMPS factorises across the processes.
+// The vectors of the Newton loop (solution, residual, reactions) are whole on every process,
+// summed over the processes after each assembly and gathered after each solve, so every
+// process takes the same branch of the Newton loop and the line search.
 #include "crushband/fem/gradient_damage.hpp"
 
+#include <deal.II/base/mpi.h>
 #include <deal.II/base/multithread_info.h>
 #include <deal.II/base/quadrature_point_data.h>
 #include <deal.II/base/quadrature_lib.h>
@@ -17,6 +26,7 @@
 #include <deal.II/fe/fe_system.h>
 #include <deal.II/fe/fe_values.h>
 #include <deal.II/fe/mapping_q1.h>
+#include <deal.II/grid/filtered_iterator.h>
 #include <deal.II/grid/grid_generator.h>
 #include <deal.II/grid/grid_tools.h>
 #include <deal.II/grid/tria.h>
@@ -34,6 +44,7 @@
 #include <boost/archive/binary_iarchive.hpp>
 #include <boost/archive/binary_oarchive.hpp>
 #include <boost/serialization/array_wrapper.hpp>
+#include <boost/serialization/utility.hpp>
 #include <boost/serialization/vector.hpp>
 #include <chrono>
 #include <cmath>
@@ -47,6 +58,7 @@
 #include "crushband/material/energy.hpp"
 #include "crushband/material/material_point.hpp"
 #include "crushband/scene/input.hpp"
+#include "parallel_runtime.hpp"
 #include "tangent_factorisation.hpp"
 
 // A quadrature point's history for the checkpoint: every member, bit for bit (binary archive).
@@ -183,6 +195,7 @@ struct GradientDamageSolver::Impl {
   void make_mesh();                    // the block minus the notches, refined at the neck; boundary ids
   void setup_system();                 // the five parts below, in this order
   void setup_dofs_and_constraints();   // dofs (Cuthill–McKee), hanging nodes, the platens' increment constraints
+  void partition_by_dofs();            // the processes' matrix rows and cells
   void setup_matrices();               // sparsity patterns, tangents and the solver's vectors
   void setup_projection();             // the Q1 dofs and mass matrix of the L2 projection for output
   void setup_dof_maps();               // which dofs are ε̄, u_y, on a platen; the neck gauge; u and ε̄ shapes
@@ -191,7 +204,17 @@ struct GradientDamageSolver::Impl {
   types::global_dof_index pinned_x_dof() const;         // u_x pinned against rigid translation
   types::global_dof_index uy_dof_near(double y) const;  // u_y of the vertex nearest (0, y)
   template <class F>
-  void for_each_point(F&& f) const;    // every PointHistory, in active-cell/q order
+  void for_each_point(F&& f) const;    // every PointHistory of this process, in active-cell/q order
+  bool owned(const typename Triangulation<2>::active_cell_iterator& cell) const;  // by this process
+
+  // Reductions over the processes (identity on one): the sum arrives with the same bits on every
+  // process (summed on the first, then broadcast; MPI's Allreduce does not promise that).
+  void sum_over_ranks(double* values, std::size_t n) const;
+  void sum_over_ranks(Vector<double>& v) const { sum_over_ranks(v.begin(), v.size()); }
+  double max_over_ranks(double value) const;
+  // A cell's average over its points (cell_average) on every process, from the one that owns it.
+  double cell_value(const typename Triangulation<2>::active_cell_iterator& cell,
+                    const std::function<double(const material::State&)>& f) const;
 
   // Material at a quadrature point
   material::Parameters parameters_at(const PointHistory& point) const;  // the parameters, E scaled
@@ -202,6 +225,7 @@ struct GradientDamageSolver::Impl {
 
   // Assembly (step-44's assemble_system, assemble_system_one_cell, copy_local_to_global_K)
   bool assemble(std::string& failure);  // R and K at the iterate; false when a material update fails
+  bool assembled_on_all_ranks(bool failed, std::string& failure);  // the processes' residuals summed
   void iterate_kinematics();            // a_n+1 and the inertia of the iterate (dynamics)
   void assemble_one_cell(const typename DoFHandler<2>::active_cell_iterator& cell, ScratchData& s,
                          PerTaskData& c);                 // material update and −R, K of one cell
@@ -255,6 +279,9 @@ struct GradientDamageSolver::Impl {
 
   scene::Scene scene;
   const scene::FemSettings& settings;
+  // The processes: this one's rank and their number (1 without mpirun).
+  const MPI_Comm communicator = MPI_COMM_WORLD;
+  unsigned rank = 0, n_ranks = 1;
   // What the path control needs assembled besides the tangent: the unconstrained tangent (both
   // controls that make the platen displacement an unknown) and the dissipation's derivative.
   const bool path_controlled = settings.control != scene::PathControl::displacement;
@@ -291,8 +318,10 @@ struct GradientDamageSolver::Impl {
   AffineConstraints<double> hanging, increment_constraints;
   SparsityPattern sparsity;
   SparseMatrix<double> tangent;
-  // Of `tangent`, by [fem] linear_solver, what depends on the pattern alone kept for the run.
-  std::unique_ptr<TangentFactorisation> factorisation = make_tangent_factorisation(settings);
+  // Of `tangent` (this process's cells), by [fem] linear_solver, what depends on the pattern
+  // alone kept for the run; the matrix rows of owned_dofs are this process's.
+  IndexSet owned_dofs;
+  std::unique_ptr<TangentFactorisation> factorisation;
   // The tangent without constraints, for the derivatives of the platen reaction that the
   // dissipation control needs, and the indicator of the top platen's u_y dofs.
   SparsityPattern full_sparsity;
@@ -363,6 +392,12 @@ GradientDamageSolver::Impl::Impl(const scene::Scene& s, Customisation c)
   density = parameters.rho0 * (s.sph ? s.sph->density_scale : 1.0);
   platen_velocity = s.loading.platen_speed * (s.sph ? s.sph->speed_scale : 1.0);
   TimerOutput::Scope phase(timer, "setup");
+  if (settings.linear_solver != scene::LinearSolver::umfpack) start_parallel_runtime();
+  rank = Utilities::MPI::this_mpi_process(communicator);
+  n_ranks = Utilities::MPI::n_mpi_processes(communicator);
+  if (n_ranks > 1 && settings.linear_solver == scene::LinearSolver::umfpack)
+    throw scene::InputError(s.file.string() + ": key 'fem.linear_solver' = \"umfpack\" runs on one process, this run has " +
+                            std::to_string(n_ranks) + ": use \"mumps\" or \"gmres_amg\"");
   make_mesh();
   setup_system();
 }
@@ -416,6 +451,7 @@ void GradientDamageSolver::Impl::setup_dofs_and_constraints() {
   dof_handler.reinit(triangulation);
   dof_handler.distribute_dofs(fe);
   DoFRenumbering::Cuthill_McKee(dof_handler);
+  partition_by_dofs();
   hanging.clear();
   DoFTools::make_hanging_node_constraints(dof_handler, hanging);
   hanging.close();
@@ -437,6 +473,26 @@ void GradientDamageSolver::Impl::setup_dofs_and_constraints() {
   increment_constraints.close();
 }
 
+// PETSc's rows by process: equal blocks of the Cuthill–McKee numbering, which stays that of one
+// process whatever their number, so that a checkpoint resumes on any number. A cell belongs to
+// the process that owns its lowest dof: as the numbering sweeps the mesh in fronts, a process's
+// cells are a band of the mesh whose rows are mostly its own.
+void GradientDamageSolver::Impl::partition_by_dofs() {
+  const std::size_t n = dof_handler.n_dofs();
+  const auto first_row = [&](unsigned r) { return types::global_dof_index(n * r / n_ranks); };
+  owned_dofs = IndexSet(n);
+  owned_dofs.add_range(first_row(rank), first_row(rank + 1));
+  if (n_ranks == 1) return;
+  std::vector<types::global_dof_index> indices(fe.n_dofs_per_cell());
+  for (const auto& cell : dof_handler.active_cell_iterators()) {
+    cell->get_dof_indices(indices);
+    const auto lowest = *std::min_element(indices.begin(), indices.end());
+    unsigned owner = 0;
+    while (owner + 1 < n_ranks && lowest >= first_row(owner + 1)) ++owner;
+    cell->set_subdomain_id(owner);
+  }
+}
+
 void GradientDamageSolver::Impl::setup_matrices() {
   DynamicSparsityPattern dsp(dof_handler.n_dofs());
   DoFTools::make_sparsity_pattern(dof_handler, dsp, increment_constraints, false);
@@ -448,6 +504,7 @@ void GradientDamageSolver::Impl::setup_matrices() {
     full_sparsity.copy_from(full_dsp);
   }
   if (path_controlled) full_tangent.reinit(full_sparsity);
+  factorisation = make_tangent_factorisation(settings, owned_dofs, communicator);
   for (auto* v : {&solution, &committed_solution, &residual, &full_residual, &committed_full_residual,
                   &dissipation_gradient, &velocity, &acceleration, &iterate_acceleration, &inertia_field, &line_start})
     v->reinit(dof_handler.n_dofs());
@@ -510,20 +567,23 @@ void GradientDamageSolver::Impl::setup_dof_maps() {
 
 // σ0 = σ_c·1 at every point, p_c0 from the scene's field: one value per point, seeded, in
 // active-cell order and q order within a cell (keep it: heterogeneous scenes depend on it).
+// Only the cells of this process hold a history; every process draws the whole field, so that
+// a point's value does not depend on the partition.
 void GradientDamageSolver::Impl::setup_quadrature_history() {
-  quadrature_history.initialize(triangulation.begin_active(), triangulation.end(), quadrature.size());
   const std::vector<double> pc0 =
       scene::preconsolidation_field(scene, triangulation.n_active_cells() * quadrature.size());
   cell_history.assign(triangulation.n_active_cells(), {});
   FEValues<2> values(fe, quadrature, update_quadrature_points | update_JxW_values);
-  std::size_t drawn = 0;
   for (const auto& cell : dof_handler.active_cell_iterators()) {
+    if (!owned(cell)) continue;
+    quadrature_history.initialize(cell, quadrature.size());
     values.reinit(cell);
     auto& points = cell_history[cell->active_cell_index()] = quadrature_history.get_data(cell);
     for (unsigned q = 0; q < quadrature.size(); ++q) {
       PointHistory& point = *points[q];
       point.weight = values.JxW(q);
-      point.committed = point.iterate = material::initial_state(parameters, scene.loading.confining, pc0[drawn++]);
+      const double pc = pc0[cell->active_cell_index() * quadrature.size() + q];
+      point.committed = point.iterate = material::initial_state(parameters, scene.loading.confining, pc);
       if (custom.stiffness_scale) {
         const Point<2>& x = values.quadrature_point(q);
         point.stiffness_scale = custom.stiffness_scale(x[0], x[1]);
@@ -570,6 +630,29 @@ template <class F>
 void GradientDamageSolver::Impl::for_each_point(F&& f) const {
   for (const auto& points : cell_history)
     for (const auto& point : points) f(*point);
+}
+
+bool GradientDamageSolver::Impl::owned(const typename Triangulation<2>::active_cell_iterator& cell) const {
+  return n_ranks == 1 || cell->subdomain_id() == rank;
+}
+
+void GradientDamageSolver::Impl::sum_over_ranks(double* values, std::size_t n) const {
+  if (n_ranks == 1) return;
+  const int count = int(n);
+  if (rank == 0) MPI_Reduce(MPI_IN_PLACE, values, count, MPI_DOUBLE, MPI_SUM, 0, communicator);
+  else MPI_Reduce(values, nullptr, count, MPI_DOUBLE, MPI_SUM, 0, communicator);
+  MPI_Bcast(values, count, MPI_DOUBLE, 0, communicator);
+}
+
+double GradientDamageSolver::Impl::max_over_ranks(double value) const {
+  return n_ranks == 1 ? value : Utilities::MPI::max(value, communicator);  // exact: no rounding
+}
+
+double GradientDamageSolver::Impl::cell_value(const typename Triangulation<2>::active_cell_iterator& cell,
+                                              const std::function<double(const material::State&)>& f) const {
+  double value = owned(cell) ? cell_average(cell, f) : 0.0;
+  sum_over_ranks(&value, 1);
+  return value;
 }
 
 material::Parameters GradientDamageSolver::Impl::parameters_at(const PointHistory& point) const {
@@ -661,12 +744,28 @@ bool GradientDamageSolver::Impl::assemble(std::string& failure) {
   if (dissipation_controlled) dissipation_gradient = 0.0;
   if (dynamic) iterate_kinematics();
   bool failed = false;
+  using OwnedCell = FilteredIterator<typename DoFHandler<2>::active_cell_iterator>;
+  const auto mine = [this](const typename DoFHandler<2>::active_cell_iterator& cell) { return owned(cell); };
   WorkStream::run(
-      dof_handler.begin_active(), dof_handler.end(),
+      OwnedCell(mine, dof_handler.begin_active()), OwnedCell(mine, dof_handler.end()),
       [this](const auto& cell, ScratchData& s, PerTaskData& c) { assemble_one_cell(cell, s, c); },
       [&](const PerTaskData& c) { copy_local_to_global(c, failed, failure); }, ScratchData(fe, quadrature),
       PerTaskData(fe.n_dofs_per_cell()));
-  return !failed;
+  return assembled_on_all_ranks(failed, failure);
+}
+
+// The processes' parts of the residuals summed; a failed material update on any process fails
+// the assembly on all, with the first failing process's diagnostic.
+bool GradientDamageSolver::Impl::assembled_on_all_ranks(bool failed, std::string& failure) {
+  if (n_ranks == 1) return !failed;
+  if (max_over_ranks(failed ? 1.0 : 0.0) > 0.0) {
+    for (const std::string& why : Utilities::MPI::all_gather(communicator, failure))
+      if (!why.empty()) return failure = why, false;
+  }
+  sum_over_ranks(residual);
+  sum_over_ranks(full_residual);
+  if (dissipation_controlled) sum_over_ranks(dissipation_gradient);
+  return true;
 }
 
 // a_n+1 of the iterate from Newmark's u_n+1 = u_n + Δt v_n + Δt²[(½ − β)a_n + β a_n+1], and
@@ -979,7 +1078,8 @@ bool GradientDamageSolver::Impl::bordered_step(bool dissipation, double g, doubl
   Vector<double>& h = bordered[1];
   Vector<double>& x1 = bordered[2];
   Vector<double>& x2 = bordered[3];
-  full_tangent.vmult(k, top_indicator);  // ∂R/∂λ
+  full_tangent.vmult(k, top_indicator);  // ∂R/∂λ, of this process's cells
+  sum_over_ranks(k);
   x1 = residual;
   if (!solve_increment(x1, report)) return false;
   x2 = k;
@@ -989,6 +1089,7 @@ bool GradientDamageSolver::Impl::bordered_step(bool dissipation, double g, doubl
   double ga_x1, ga_x2, g_lambda;
   if (dissipation) {
     full_tangent.Tvmult(h, top_indicator);  // ∂F/∂a
+    sum_over_ranks(h);
     h *= 0.5 * (lambda - lambda0);
     h += dissipation_gradient;
     ga_x1 = h * x1, ga_x2 = h * x2;
@@ -1032,6 +1133,9 @@ double GradientDamageSolver::Impl::dissipation_of_iterate(double F0, double F) c
     stored += point.weight * 0.5 *
               ((a.stress.array() * a.elastic_strain.array()).sum() - (b.stress.array() * b.elastic_strain.array()).sum());
   });
+  std::array<double, 2> sums{volume_change, stored};
+  sum_over_ranks(sums.data(), sums.size());
+  volume_change = sums[0], stored = sums[1];
   return 0.5 * (F0 + F) * (top_displacement - committed_top_displacement) +
          scene.loading.confining * volume_change - stored;
 }
@@ -1052,13 +1156,16 @@ void GradientDamageSolver::Impl::commit() {
 void GradientDamageSolver::Impl::commit_step() {
   const double F0 = committed_full_residual * top_indicator, F = full_residual * top_indicator;
   energy.external += 0.5 * (F0 + F) * (top_displacement - committed_top_displacement);
+  std::array<double, 3> step{};  // plastic, damage, confinement
   for_each_point([&](const PointHistory& point) {
     const material::StepEnergy e = material::step_energy(parameters_at(point), options.degradation, point.committed,
                                                          point.iterate, scene.loading.confining);
-    energy.plastic += point.weight * e.plastic;
-    energy.damage += point.weight * e.damage;
-    energy.confinement += point.weight * e.confinement;
+    step[0] += point.weight * e.plastic;
+    step[1] += point.weight * e.damage;
+    step[2] += point.weight * e.confinement;
   });
+  sum_over_ranks(step.data(), step.size());
+  energy.plastic += step[0], energy.damage += step[1], energy.confinement += step[2];
   if (!dynamic) return;
   for (types::global_dof_index i = 0; i < velocity.size(); ++i)
     velocity(i) = is_platen_dof[i] ? (top_y_dof[i] ? -platen_velocity : 0.0)
@@ -1078,16 +1185,32 @@ void GradientDamageSolver::Impl::reject() {
 
 // The checkpoint's history: a vector of the committed states in active-cell/q order, the
 // archive bytes of the hand-indexed vector it replaced (so older checkpoints still read).
+// On N processes each sends its cells' states to the first, which puts them in that order: the
+// checkpoint does not depend on the partition, so a run resumes on any number of processes.
 std::vector<material::State> GradientDamageSolver::Impl::committed_states() const {
-  std::vector<material::State> states;
-  states.reserve(triangulation.n_active_cells() * quadrature.size());
-  for_each_point([&](const PointHistory& point) { states.push_back(point.committed); });
+  std::vector<std::pair<unsigned, std::vector<material::State>>> mine;
+  for (const auto& cell : triangulation.active_cell_iterators())
+    if (owned(cell)) {
+      std::vector<material::State> states;
+      for (const auto& point : cell_history[cell->active_cell_index()]) states.push_back(point->committed);
+      mine.emplace_back(cell->active_cell_index(), std::move(states));
+    }
+  const auto parts = n_ranks == 1 ? std::vector<decltype(mine)>{std::move(mine)}
+                                  : Utilities::MPI::gather(communicator, mine, 0);
+  std::vector<material::State> states(rank == 0 ? triangulation.n_active_cells() * quadrature.size() : 0);
+  for (const auto& part : parts)
+    for (const auto& [index, cell_states] : part)
+      std::copy(cell_states.begin(), cell_states.end(), states.begin() + std::ptrdiff_t(index * quadrature.size()));
   return states;
 }
 
+// Every process reads the whole history and keeps its cells'.
 void GradientDamageSolver::Impl::restore_states(const std::vector<material::State>& states) {
-  std::size_t next = 0;
-  for_each_point([&](PointHistory& point) { point.committed = point.iterate = states[next++]; });
+  for (auto& points : cell_history)
+    for (unsigned q = 0; q < points.size(); ++q) {
+      const std::size_t index = std::size_t(&points - cell_history.data()) * quadrature.size() + q;
+      points[q]->committed = points[q]->iterate = states[index];
+    }
 }
 
 // L2 projection of a quadrature-point quantity onto continuous Q1 nodal values.
@@ -1097,6 +1220,7 @@ Vector<double> GradientDamageSolver::Impl::project(const std::function<double(co
   Vector<double> local(projection_fe.n_dofs_per_cell());
   std::vector<types::global_dof_index> dofs(projection_fe.n_dofs_per_cell());
   for (const auto& cell : projection_dofs.active_cell_iterators()) {
+    if (!owned(cell)) continue;
     v.reinit(cell);
     local = 0.0;
     const std::vector<std::shared_ptr<PointHistory>>& points = cell_history[cell->active_cell_index()];
@@ -1105,6 +1229,7 @@ Vector<double> GradientDamageSolver::Impl::project(const std::function<double(co
     cell->get_dof_indices(dofs);
     projection_constraints.distribute_local_to_global(local, dofs, rhs);
   }
+  sum_over_ranks(rhs);  // then the same (small, Q1) solve on every process
   SolverControl control(1000, 1e-14 * rhs.l2_norm() + 1e-300);
   SolverCG<Vector<double>> cg(control);
   PreconditionSSOR<SparseMatrix<double>> ssor;
@@ -1226,6 +1351,13 @@ void GradientDamageSolver::restore_committed_state(const std::string& archive_by
   m.energy = energy;
 }
 
+unsigned GradientDamageSolver::processes() const { return impl_->n_ranks; }
+bool GradientDamageSolver::first_process() const { return impl_->rank == 0; }
+
+bool GradientDamageSolver::on_any_process(bool flag) const { return impl_->max_over_ranks(flag ? 1.0 : 0.0) > 0.0; }
+
+int GradientDamageSolver::largest_on_processes(int value) const { return int(impl_->max_over_ranks(double(value))); }
+
 Measures GradientDamageSolver::measures() const {
   const Impl& m = *impl_;
   Measures out;
@@ -1245,6 +1377,7 @@ Measures GradientDamageSolver::measures() const {
   FEFaceValues<2> face(m.fe, m.face_quadrature, update_JxW_values | update_quadrature_points);
   double q_sum = 0.0, volume = 0.0, excess_yy = 0.0;
   for (const auto& cell : m.dof_handler.active_cell_iterators()) {
+    if (!m.owned(cell)) continue;
     values.reinit(cell);
     const std::vector<std::shared_ptr<PointHistory>>& points = m.cell_history[cell->active_cell_index()];
     for (unsigned q = 0; q < m.quadrature.size(); ++q) {
@@ -1262,14 +1395,18 @@ Measures GradientDamageSolver::measures() const {
         for (unsigned q = 0; q < m.face_quadrature.size(); ++q) out.face_force += syy * face.JxW(q);
       }
   }
-  out.von_mises = q_sum / volume;
-  out.volume_force = excess_yy / H + sigma_c * W;
-  if (m.dynamic) out.kinetic_energy = m.kinetic_energy();
-  out.external_work = m.energy.external;
   m.for_each_point([&](const PointHistory& point) {
     out.elastic_energy +=
         point.weight * material::stored_energy(m.parameters_at(point), m.options.degradation, point.committed, sigma_c);
   });
+  std::array<double, 5> sums{q_sum, volume, excess_yy, out.face_force, out.elastic_energy};
+  m.sum_over_ranks(sums.data(), sums.size());
+  q_sum = sums[0], volume = sums[1], excess_yy = sums[2], out.face_force = sums[3], out.elastic_energy = sums[4];
+  out.max_damage = m.max_over_ranks(out.max_damage);
+  out.von_mises = q_sum / volume;
+  out.volume_force = excess_yy / H + sigma_c * W;
+  if (m.dynamic) out.kinetic_energy = m.kinetic_energy();
+  out.external_work = m.energy.external;
   out.plastic_dissipation = m.energy.plastic;
   out.damage_dissipation = m.energy.damage;
   out.confinement_plastic_work = m.energy.confinement;
@@ -1285,33 +1422,38 @@ double GradientDamageSolver::nonlocal_strain_at(double x, double y) const {
     return value(2);
   }
   const auto cell = m.cell_around(x, y);
-  return m.cell_average(cell, [](const material::State& s) { return s.kappa; });
+  return m.cell_value(cell, [](const material::State& s) { return s.kappa; });
 }
 
 double GradientDamageSolver::accumulated_plastic_strain_at(double x, double y) const {
-  return impl_->cell_average(impl_->cell_around(x, y),
-                             [](const material::State& s) { return s.accumulated_plastic_strain; });
+  return impl_->cell_value(impl_->cell_around(x, y),
+                           [](const material::State& s) { return s.accumulated_plastic_strain; });
 }
 
 double GradientDamageSolver::damage_at(double x, double y) const {
-  return impl_->cell_average(impl_->cell_around(x, y), [](const material::State& s) { return s.damage; });
+  return impl_->cell_value(impl_->cell_around(x, y), [](const material::State& s) { return s.damage; });
 }
 
+// Every cell on every process: each process gives its cells' averages, zeros elsewhere, summed.
 std::vector<CellSample> GradientDamageSolver::cell_samples() const {
   const Impl& m = *impl_;
+  constexpr std::size_t fields = 4;  // eps_acc_p, damage, pc, kappa
+  std::vector<double> values(fields * m.triangulation.n_active_cells(), 0.0);
+  for (const auto& cell : m.triangulation.active_cell_iterators())
+    if (m.owned(cell)) {
+      double* v = values.data() + fields * cell->active_cell_index();
+      v[0] = m.cell_average(cell, [](const material::State& s) { return s.accumulated_plastic_strain; });
+      v[1] = m.cell_average(cell, [](const material::State& s) { return s.damage; });
+      v[2] = m.cell_average(cell, [](const material::State& s) { return s.pc; });
+      v[3] = m.cell_average(cell, [](const material::State& s) { return s.kappa; });
+    }
+  m.sum_over_ranks(values.data(), values.size());
   std::vector<CellSample> out;
   out.reserve(m.triangulation.n_active_cells());
   for (const auto& cell : m.triangulation.active_cell_iterators()) {
-    CellSample c;
-    c.x = cell->center()[0];
-    c.y = cell->center()[1];
-    c.width = cell->extent_in_direction(0);
-    c.height = cell->extent_in_direction(1);
-    c.accumulated_plastic_strain = m.cell_average(cell, [](const material::State& s) { return s.accumulated_plastic_strain; });
-    c.damage = m.cell_average(cell, [](const material::State& s) { return s.damage; });
-    c.pc = m.cell_average(cell, [](const material::State& s) { return s.pc; });
-    c.kappa = m.cell_average(cell, [](const material::State& s) { return s.kappa; });
-    out.push_back(c);
+    const double* v = values.data() + fields * cell->active_cell_index();
+    out.push_back({cell->center()[0], cell->center()[1], cell->extent_in_direction(0), cell->extent_in_direction(1),
+                   v[0], v[1], v[2], v[3]});
   }
   return out;
 }
@@ -1385,6 +1527,7 @@ void GradientDamageSolver::write_vtu(const std::filesystem::path& file) const {
   // The material state projected to nodes (L2, continuous Q1), one field each.
   std::vector<Vector<double>> nodal;
   for (const auto& [name, f] : Impl::output_fields()) nodal.push_back(m.project(f));
+  if (m.rank != 0) return;  // the fields are whole on every process; one writes them
   for (std::size_t k = 0; k < nodal.size(); ++k)
     out.add_data_vector(m.projection_dofs, nodal[k], Impl::output_fields()[k].first);
   out.build_patches(unsigned(m.settings.degree_displacement));

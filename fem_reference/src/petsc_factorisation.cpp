@@ -1,4 +1,4 @@
-// The PETSc linear solvers of [fem] linear_solver, on one process: MUMPS's LU (KSPPREONLY with
+// The PETSc linear solvers of [fem] linear_solver, over the run's processes: MUMPS's LU (KSPPREONLY with
 // PCLU, as deal.II's SparseDirectMUMPS sets it up, but with the factorisation its own step so
 // that a singular tangent is caught there and both right-hand sides of a bordered step reuse
 // it), and GMRES right-preconditioned by BoomerAMG, converged on the true residual. PETSc keeps
@@ -45,16 +45,18 @@ struct RuntimeStarted {
   RuntimeStarted() { start_parallel_runtime(); }
 };
 
-// The tangent copied into a PETSc matrix of the same pattern, and a KSP on it; the subclasses
-// choose the method.
+// The processes' tangents summed into a PETSc matrix of the same pattern, rows distributed as
+// `owned_rows`, and a KSP on it; the subclasses choose the method.
 class PetscTangent : private RuntimeStarted, public TangentFactorisation {
  public:
-  PetscTangent() {
-    check(KSPCreate(PETSC_COMM_SELF, &ksp), "KSPCreate");
+  PetscTangent(const IndexSet& owned_rows, MPI_Comm communicator) : owned(owned_rows), communicator(communicator) {
+    check(KSPCreate(communicator, &ksp), "KSPCreate");
     check(KSPGetPC(ksp, &pc), "KSPGetPC");
   }
   ~PetscTangent() override {
     KSPDestroy(&ksp);
+    VecScatterDestroy(&to_all);
+    VecDestroy(&x_all);
     VecDestroy(&rhs);
     VecDestroy(&x);
   }
@@ -74,19 +76,23 @@ class PetscTangent : private RuntimeStarted, public TangentFactorisation {
                                          std::to_string(int(reason)) + ")");
   }
 
+  // b's owned rows in, x gathered whole onto every process.
   void solve(Vector<double>& rhs_and_solution) override {
     PetscScalar* values;
     check(VecGetArray(rhs, &values), "VecGetArray");
-    std::copy(rhs_and_solution.begin(), rhs_and_solution.end(), values);
+    const auto first = rhs_and_solution.begin() + std::ptrdiff_t(owned.nth_index_in_set(0));
+    std::copy(first, first + std::ptrdiff_t(owned.n_elements()), values);
     check(VecRestoreArray(rhs, &values), "VecRestoreArray");
     check(KSPSolve(ksp, rhs, x), "KSPSolve");
     KSPConvergedReason reason;
     check(KSPGetConvergedReason(ksp, &reason), "KSPGetConvergedReason");
     if (reason < 0) throw std::runtime_error(failure(reason));
+    check(VecScatterBegin(to_all, x, x_all, INSERT_VALUES, SCATTER_FORWARD), "VecScatterBegin");
+    check(VecScatterEnd(to_all, x, x_all, INSERT_VALUES, SCATTER_FORWARD), "VecScatterEnd");
     const PetscScalar* solution;
-    check(VecGetArrayRead(x, &solution), "VecGetArrayRead");
+    check(VecGetArrayRead(x_all, &solution), "VecGetArrayRead");
     std::copy(solution, solution + rhs_and_solution.size(), rhs_and_solution.begin());
-    check(VecRestoreArrayRead(x, &solution), "VecRestoreArrayRead");
+    check(VecRestoreArrayRead(x_all, &solution), "VecRestoreArrayRead");
   }
 
  protected:
@@ -98,15 +104,18 @@ class PetscTangent : private RuntimeStarted, public TangentFactorisation {
   PETScWrappers::MPI::SparseMatrix petsc_matrix;
 
  private:
-  // The pattern on the first call, then the values row by row.
+  // The pattern on the first call, then this process's values added row by row (the zeros left
+  // out: on N processes most entries of another's rows are), summed over the processes.
   void copy_values(const SparseMatrix<double>& matrix) {
     const auto n = matrix.m();
     if (!rhs) {
-      const IndexSet all = complete_index_set(n);
-      petsc_matrix.reinit(all, all, matrix.get_sparsity_pattern(), PETSC_COMM_SELF);
-      check(VecCreateSeq(PETSC_COMM_SELF, PetscInt(n), &rhs), "VecCreateSeq");
+      if (!owned.is_contiguous()) throw std::logic_error("PETSc's rows of a process must be contiguous");
+      petsc_matrix.reinit(owned, owned, matrix.get_sparsity_pattern(), communicator);
+      check(VecCreateMPI(communicator, PetscInt(owned.n_elements()), PetscInt(n), &rhs), "VecCreateMPI");
       check(VecDuplicate(rhs, &x), "VecDuplicate");
+      check(VecScatterCreateToAll(x, &to_all, &x_all), "VecScatterCreateToAll");
     }
+    petsc_matrix = 0.0;
     for (SparsityPattern::size_type row = 0; row < n; ++row) {
       columns.clear();
       values.clear();
@@ -114,18 +123,21 @@ class PetscTangent : private RuntimeStarted, public TangentFactorisation {
         columns.push_back(entry->column());
         values.push_back(entry->value());
       }
-      petsc_matrix.set(row, columns.size(), columns.data(), values.data(), false);
+      petsc_matrix.add(row, columns.size(), columns.data(), values.data(), true, false);
     }
-    petsc_matrix.compress(VectorOperation::insert);
+    petsc_matrix.compress(VectorOperation::add);
   }
+  const IndexSet owned;
+  const MPI_Comm communicator;
   std::vector<PETScWrappers::MatrixBase::size_type> columns;
   std::vector<PetscScalar> values;
-  Vec rhs = nullptr, x = nullptr;
+  Vec rhs = nullptr, x = nullptr, x_all = nullptr;
+  VecScatter to_all = nullptr;
 };
 
 class MumpsFactorisation final : public PetscTangent {
  public:
-  MumpsFactorisation() {
+  MumpsFactorisation(const IndexSet& owned_rows, MPI_Comm communicator) : PetscTangent(owned_rows, communicator) {
     check(KSPSetType(ksp, KSPPREONLY), "KSPSetType");
     check(PCSetType(pc, PCLU), "PCSetType");
     check(PCFactorSetMatSolverType(pc, MATSOLVERMUMPS), "PCFactorSetMatSolverType");
@@ -148,7 +160,8 @@ class MumpsFactorisation final : public PetscTangent {
 
 class GmresAmgSolver final : public PetscTangent {
  public:
-  explicit GmresAmgSolver(double relative_tolerance) : tolerance(relative_tolerance) {
+  GmresAmgSolver(double relative_tolerance, const IndexSet& owned_rows, MPI_Comm communicator)
+      : PetscTangent(owned_rows, communicator), tolerance(relative_tolerance) {
     check(KSPSetType(ksp, KSPGMRES), "KSPSetType");
     check(KSPSetPCSide(ksp, PC_RIGHT), "KSPSetPCSide");
     check(KSPSetNormType(ksp, KSP_NORM_UNPRECONDITIONED), "KSPSetNormType");
@@ -183,16 +196,21 @@ class GmresAmgSolver final : public PetscTangent {
 
 }  // namespace
 
-std::unique_ptr<TangentFactorisation> make_mumps_factorisation() { return std::make_unique<MumpsFactorisation>(); }
-
-std::unique_ptr<TangentFactorisation> make_gmres_amg_solver(double relative_tolerance) {
-  return std::make_unique<GmresAmgSolver>(relative_tolerance);
+std::unique_ptr<TangentFactorisation> make_mumps_factorisation(const IndexSet& owned_rows, MPI_Comm communicator) {
+  return std::make_unique<MumpsFactorisation>(owned_rows, communicator);
 }
 
-std::unique_ptr<TangentFactorisation> make_tangent_factorisation(const scene::FemSettings& settings) {
+std::unique_ptr<TangentFactorisation> make_gmres_amg_solver(double relative_tolerance, const IndexSet& owned_rows,
+                                                            MPI_Comm communicator) {
+  return std::make_unique<GmresAmgSolver>(relative_tolerance, owned_rows, communicator);
+}
+
+std::unique_ptr<TangentFactorisation> make_tangent_factorisation(const scene::FemSettings& settings,
+                                                                 const IndexSet& owned_rows, MPI_Comm communicator) {
   switch (settings.linear_solver) {
-    case scene::LinearSolver::mumps: return make_mumps_factorisation();
-    case scene::LinearSolver::gmres_amg: return make_gmres_amg_solver(settings.linear_tolerance);
+    case scene::LinearSolver::mumps: return make_mumps_factorisation(owned_rows, communicator);
+    case scene::LinearSolver::gmres_amg:
+      return make_gmres_amg_solver(settings.linear_tolerance, owned_rows, communicator);
     case scene::LinearSolver::umfpack: break;
   }
   return make_umfpack_factorisation();

@@ -1,5 +1,6 @@
 #include <unistd.h>
 #include <deal.II/base/data_out_base.h>
+#include <deal.II/base/mpi.h>
 
 #include <chrono>
 #include <functional>
@@ -167,13 +168,17 @@ const std::vector<std::string> curve_columns = {
     "bottom_force", "face_force",  "max_damage",  "newton_iterations", "load_step", "kinetic_energy",
     "external_work", "confinement_work", "ekin_over_wext", "ekin_over_work", "time"};
 
+// The samples and measures are gathered on every process; the first writes them.
 void write_final_outputs(const scene::Scene& scene, const GradientDamageSolver& solver, const RunOptions& o) {
   solver.timed("output", [&] {
+    const std::vector<CellSample> samples = solver.cell_samples();
+    if (!solver.first_process()) return;
     io::CsvWriter cells(o.out / "final_cells.csv", {"x", "y", "width", "height", "eps_acc_p", "damage", "pc", "kappa"});
-    for (const CellSample& c : solver.cell_samples())
+    for (const CellSample& c : samples)
       cells.row({c.x, c.y, c.width, c.height, c.accumulated_plastic_strain, c.damage, c.pc, c.kappa});
   });
-  if (o.figures) solver.timed("figures", [&] { write_figures(o.out, scene, solver.measures().axial_strain); });
+  const double strain = solver.measures().axial_strain;
+  if (o.figures && solver.first_process()) solver.timed("figures", [&] { write_figures(o.out, scene, strain); });
 }
 
 // How the run ended: interrupted by the signal (0: none), stopped short, or finished.
@@ -183,6 +188,8 @@ RunSummary summary_of(const GradientDamageSolver& solver, const RunProgress& p, 
   summary.interrupted = signal_number != 0;
   summary.signal_number = signal_number;
   summary.stopped = !path.completed && !summary.interrupted;
+  summary.first_process = solver.first_process();
+  summary.processes = solver.processes();
   summary.dofs = solver.dofs();
   summary.cells = solver.cells();
   summary.steps = p.path.steps;
@@ -200,14 +207,15 @@ RunSummary summary_of(const GradientDamageSolver& solver, const RunProgress& p, 
   return summary;
 }
 
-// One row of curve.csv after a converged load step, and the peak so far.
-void record_curve_row(io::CsvWriter& curve, const GradientDamageSolver& solver, RunProgress& p, int iterations,
+// One row of curve.csv (written by the first process) after a converged load step, and the peak so far.
+void record_curve_row(io::CsvWriter* curve, const GradientDamageSolver& solver, RunProgress& p, int iterations,
                       double load_step) {
   const Measures m = solver.measures();
   const double ekin_over_wext = material::kinetic_over_work(m.kinetic_energy, m.external_work);
   const double ekin_over_work =
       material::kinetic_over_work(m.kinetic_energy, m.external_work + m.confinement_plastic_work);
-  curve.row({double(p.path.steps), m.axial_strain, m.axial_force, m.axial_stress, m.differential_stress, m.von_mises,
+  if (curve)
+    curve->row({double(p.path.steps), m.axial_strain, m.axial_force, m.axial_stress, m.differential_stress, m.von_mises,
              m.bottom_force, m.face_force, m.max_damage, double(iterations), load_step, m.kinetic_energy,
              m.external_work, m.confinement_plastic_work, ekin_over_wext, ekin_over_work, m.time});
   p.max_ekin_over_wext = std::max(p.max_ekin_over_wext, ekin_over_wext);
@@ -227,10 +235,9 @@ void show_progress(long steps, double strain, int iterations, double load_step) 
 }
 
 // The run in its folder: the solver, its curve, VTU series and checkpoints, load step by load step.
+// On N processes all of them compute, the first writes.
 RunSummary run_in_folder(const scene::Scene& scene, const RunOptions& o) {
   const auto start = clock::now();
-  // PETSc, when the scene's solver is one of its own, starts first: it resets the signal handlers.
-  if (scene.fem && scene.fem->linear_solver != scene::LinearSolver::umfpack) start_parallel_runtime();
   // From the start, so that a signal during the setup still ends in a checkpoint.
   std::optional<io::InterruptGuard> interrupt(std::in_place);
   set_threads(o.threads);
@@ -242,28 +249,30 @@ RunSummary run_in_folder(const scene::Scene& scene, const RunOptions& o) {
   if (o.resume) p = read_checkpoint(checkpoint_file, scene, solver);
   else p.path = load_path_start(solver, scene), p.next_output = output_interval;
   const double earlier_seconds = p.wall_seconds;
+  const bool writes = solver.first_process();
   // A resumed curve drops the rows written after its checkpoint.
-  io::CsvWriter curve = o.resume ? io::CsvWriter(o.out / "curve.csv", curve_columns, double(p.path.steps))
-                                 : io::CsvWriter(o.out / "curve.csv", curve_columns);
+  std::optional<io::CsvWriter> curve;
+  if (writes && o.resume) curve.emplace(o.out / "curve.csv", curve_columns, double(p.path.steps));
+  else if (writes) curve.emplace(o.out / "curve.csv", curve_columns);
   auto record = [&](int iterations, double load_step) {
-    solver.timed("output", [&] { record_curve_row(curve, solver, p, iterations, load_step); });
+    solver.timed("output", [&] { record_curve_row(curve ? &*curve : nullptr, solver, p, iterations, load_step); });
   };
   auto snapshot = [&](double strain) {
     solver.timed("output", [&] {
       const std::string name = "solution_" + std::to_string(p.outputs.size()) + ".vtu";
       solver.write_vtu(o.out / name);
       p.outputs.emplace_back(strain, name);
-      write_pvd(o.out / "solution.pvd", p.outputs);
+      if (writes) write_pvd(o.out / "solution.pvd", p.outputs);
     });
   };
   auto checkpoint = [&] {
     p.wall_seconds = earlier_seconds + std::chrono::duration<double>(clock::now() - start).count();
     solver.timed("output", [&] { write_checkpoint(checkpoint_file, scene, solver, p); });
   };
-  if (o.resume) write_pvd(o.out / "solution.pvd", p.outputs);  // the entries up to the checkpoint
-  else record(0, 0.0), snapshot(0.0);
+  if (!o.resume) record(0, 0.0), snapshot(0.0);
+  else if (writes) write_pvd(o.out / "solution.pvd", p.outputs);  // the entries up to the checkpoint
 
-  const bool terminal = isatty(STDERR_FILENO);
+  const bool terminal = writes && isatty(STDERR_FILENO);
   const LoadPathResult path = follow_load_path(
       solver, scene, final_strain, p.path,
       [&](const NewtonReport& r, double strain, double d) {
@@ -273,13 +282,14 @@ RunSummary run_in_folder(const scene::Scene& scene, const RunOptions& o) {
           checkpoint();
         }
         if (!o.verbose && terminal) show_progress(p.path.steps, strain, r.iterations, d);
-        return !interrupt->requested();
+        // Every process stops at the same step when any of them is signalled.
+        return !solver.on_any_process(interrupt->requested());
       },
-      o.verbose);
-  const int signal_number = interrupt->signal_number();
+      o.verbose && writes);
+  const int signal_number = solver.largest_on_processes(interrupt->signal_number());
   interrupt.reset();
   if (terminal) std::cerr << "\n";
-  std::cerr << "FEM step " << p.path.steps << "  gamma_a " << 100.0 * p.path.strain << " %\n";
+  if (writes) std::cerr << "FEM step " << p.path.steps << "  gamma_a " << 100.0 * p.path.strain << " %\n";
   if (p.outputs.back().first != p.path.strain) snapshot(p.path.strain);
   checkpoint();
   write_final_outputs(scene, solver, o);
@@ -287,7 +297,7 @@ RunSummary run_in_folder(const scene::Scene& scene, const RunOptions& o) {
 }
 
 io::RunRecord record_of(io::RunRecord r, const RunSummary& s) {
-  r.steps = s.steps, r.size = long(s.dofs);
+  r.steps = s.steps, r.size = long(s.dofs), r.processes = long(s.processes);
   for (const PhaseTime& phase : s.phases) r.phase_seconds.emplace_back(phase.name, phase.seconds);
   r.final_strain = s.final_strain;
   r.peak_differential_stress = s.peak_differential_stress, r.strain_at_peak = s.strain_at_peak;
@@ -299,23 +309,38 @@ io::RunRecord record_of(io::RunRecord r, const RunSummary& s) {
 }  // namespace
 
 RunSummary run(const scene::Scene& scene, const RunOptions& o) {
-  const io::OwnedRun owned({o.out, o.resume, o.overwrite, scene.text,
-                            {.solver = "fem",
-                             .scene_name = scene.name,
-                             .scene_file = scene.file.string(),
-                             .version = o.version,
-                             .commit = o.commit,
-                             .target_strain = scene.loading.final_strain}});
+  // MPI and PETSc first: they reset the signal handlers the run installs.
+  start_parallel_runtime();
+  std::optional<io::OwnedRun> owned;
+  std::exception_ptr refused;
+  if (dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0) try {
+      owned.emplace(io::OwnedRun::Start{o.out, o.resume, o.overwrite, scene.text,
+                                        {.solver = "fem",
+                                         .scene_name = scene.name,
+                                         .scene_file = scene.file.string(),
+                                         .version = o.version,
+                                         .commit = o.commit,
+                                         .target_strain = scene.loading.final_strain,
+                                         .processes = long(dealii::Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD))}});
+    } catch (...) {
+      refused = std::current_exception();
+    }
+  // The first process owns the folder; the others stop with it when it cannot.
+  if (dealii::Utilities::MPI::max(refused ? 1 : 0, MPI_COMM_WORLD) > 0) {
+    if (refused) std::rethrow_exception(refused);
+    throw std::runtime_error(o.out.string() + ": the first process could not take the run folder");
+  }
   RunSummary s;
   try {
     s = run_in_folder(scene, o);
   } catch (const std::exception& e) {
-    owned.end_after_error(owned.record(), "failed", e);
+    if (owned) owned->end_after_error(owned->record(), "failed", e);
     throw;
   }
+  if (!owned) return s;
   const std::string status = s.interrupted ? "interrupted" : s.stopped ? "stopped" : "finished";
   const std::string reason = s.interrupted ? "signal " + std::to_string(s.signal_number) : s.diagnostic;
-  owned.end(record_of(owned.record(), s), status, reason);
+  owned->end(record_of(owned->record(), s), status, reason);
   return s;
 }
 

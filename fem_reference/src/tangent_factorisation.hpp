@@ -3,8 +3,11 @@
 // its preconditioner set up) once per iteration and then solved for one or more right-hand sides
 // (the bordered Newton of the path controls solves two). The sparsity pattern stays that of the
 // first call for the whole run, so what depends on it alone is done once.
+#include <deal.II/base/index_set.h>
 #include <deal.II/lac/sparse_matrix.h>
 #include <deal.II/lac/vector.h>
+
+#include <mpi.h>
 
 #include <memory>
 #include <string>
@@ -16,11 +19,12 @@ namespace crushband::fem {
 class TangentFactorisation {
  public:
   virtual ~TangentFactorisation() = default;
-  // Of `matrix`, whose pattern must be that of the first call. Throws std::runtime_error whose
-  // message says "singular" when the matrix is.
+  // Of `matrix`, whose pattern must be that of the first call; on N processes, the sum of the
+  // processes' matrices (each assembles its cells). Throws std::runtime_error whose message says
+  // "singular" when the matrix is.
   virtual void factorise(const dealii::SparseMatrix<double>& matrix) = 0;
-  // x = A⁻¹ b in place with the last factorisation; throws std::runtime_error when an iterative
-  // solver does not reach its tolerance.
+  // x = A⁻¹ b in place with the last factorisation, b and x whole on every process; throws
+  // std::runtime_error when an iterative solver does not reach its tolerance.
   virtual void solve(dealii::Vector<double>& rhs_and_solution) = 0;
   virtual std::string name() const = 0;  // "UMFPACK", "MUMPS", "GMRES + BoomerAMG"
   // The last factorisation's size and cost (one line), for the run's phase table.
@@ -29,11 +33,18 @@ class TangentFactorisation {
 
 // UMFPACK with its symbolic analysis kept for the run (umfpack_factorisation.cpp).
 std::unique_ptr<TangentFactorisation> make_umfpack_factorisation();
-// MUMPS's LU, or GMRES with BoomerAMG to the relative tolerance, through PETSc on one process
-// (petsc_factorisation.cpp); MPI and PETSc start on the first call (parallel_runtime.hpp).
-std::unique_ptr<TangentFactorisation> make_mumps_factorisation();
-std::unique_ptr<TangentFactorisation> make_gmres_amg_solver(double relative_tolerance);
+// MUMPS's LU, or GMRES with BoomerAMG to the relative tolerance, through PETSc
+// (petsc_factorisation.cpp), over the processes of `communicator`, this one owning the matrix
+// rows `owned_rows` (contiguous; all rows on one process). MPI and PETSc start on the first call
+// (parallel_runtime.hpp).
+std::unique_ptr<TangentFactorisation> make_mumps_factorisation(const dealii::IndexSet& owned_rows,
+                                                               MPI_Comm communicator);
+std::unique_ptr<TangentFactorisation> make_gmres_amg_solver(double relative_tolerance,
+                                                            const dealii::IndexSet& owned_rows,
+                                                            MPI_Comm communicator);
 // The one [fem] linear_solver asks for.
-std::unique_ptr<TangentFactorisation> make_tangent_factorisation(const scene::FemSettings& settings);
+std::unique_ptr<TangentFactorisation> make_tangent_factorisation(const scene::FemSettings& settings,
+                                                                 const dealii::IndexSet& owned_rows,
+                                                                 MPI_Comm communicator);
 
 }  // namespace crushband::fem

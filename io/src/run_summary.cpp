@@ -22,6 +22,7 @@ void for_each_field(Record& r, Visit&& visit) {
   visit("peak_differential_stress_Pa", r.peak_differential_stress, req);
   visit("strain_at_peak", r.strain_at_peak, req), visit("max_ekin_over_wext", r.max_ekin_over_wext, req);
   visit("max_ekin_over_work", r.max_ekin_over_work, Field::optional);
+  visit("processes", r.processes, Field::optional);
 }
 }  // namespace
 

@@ -69,7 +69,7 @@ double solution_error(TangentFactorisation& lu, const SparseMatrix<double>& a, s
 
 struct Backend {
   const char* name;
-  std::function<std::unique_ptr<TangentFactorisation>()> make;
+  std::function<std::unique_ptr<TangentFactorisation>(const IndexSet&)> make;  // of the rows
   // ‖x − x_exact‖∞ bound at cond ≲ 10: round-off for the LUs; for GMRES, stopped at a relative
   // residual of 1e-12, cond · 1e-12 · ‖x‖₂ with ‖x‖₂ ≤ √n ≈ 40.
   double error_bound;
@@ -84,7 +84,7 @@ TEST_P(LinearSolver, SolvesAFiniteElementSystemAndItsRefactorisationWithNewValue
   FiniteElementPattern fe;
   SparseMatrix<double> a(fe.pattern);
   std::mt19937 random(2026);
-  const auto lu = GetParam().make();
+  const auto lu = GetParam().make(complete_index_set(fe.dofs.n_dofs()));
   fill_diagonally_dominant(a, random);
   EXPECT_LT(solution_error(*lu, a, random), GetParam().error_bound);
   fill_diagonally_dominant(a, random);
@@ -100,7 +100,7 @@ TEST_P(LinearSolver, ASingularMatrixThrowsNamingIt) {
   std::mt19937 random(7);
   fill_diagonally_dominant(a, random);
   for (auto e = a.begin(3); e != a.end(3); ++e) e->value() = 0.0;
-  const auto lu = GetParam().make();
+  const auto lu = GetParam().make(complete_index_set(fe.dofs.n_dofs()));
   const bool iterative = lu->name().find("GMRES") != std::string::npos;
   try {
     lu->factorise(a);
@@ -118,7 +118,10 @@ TEST_P(LinearSolver, ASingularMatrixThrowsNamingIt) {
 
 INSTANTIATE_TEST_SUITE_P(
     Backends, LinearSolver,
-    testing::Values(Backend{"umfpack", fem::make_umfpack_factorisation, 1e-12},
-                    Backend{"mumps", fem::make_mumps_factorisation, 1e-12},
-                    Backend{"gmres_amg", [] { return fem::make_gmres_amg_solver(1e-12); }, 1e-10}),
+    testing::Values(
+        Backend{"umfpack", [](const IndexSet&) { return fem::make_umfpack_factorisation(); }, 1e-12},
+        Backend{"mumps", [](const IndexSet& rows) { return fem::make_mumps_factorisation(rows, MPI_COMM_WORLD); },
+                1e-12},
+        Backend{"gmres_amg",
+                [](const IndexSet& rows) { return fem::make_gmres_amg_solver(1e-12, rows, MPI_COMM_WORLD); }, 1e-10}),
     [](const testing::TestParamInfo<Backend>& info) { return std::string(info.param.name); });

@@ -91,9 +91,18 @@ class GradientDamageSolver {
   void reject();  // back to the committed solution
   // The committed state (solution, reactions, quadrature-point history) as a boost archive, and
   // back into a solver of the same scene; restoring one of another mesh throws
-  // std::invalid_argument.
+  // std::invalid_argument. On N processes every one must call it, and the first one's archive
+  // holds the whole history (the others' do not), which any number of processes restores.
   std::string committed_state() const;
   void restore_committed_state(const std::string& archive);
+
+  // The processes of the run (mpirun -np N; 1 without it), the first of which writes the outputs.
+  // Every public call but dofs(), cells(), width(), height(), time() and the phase times is
+  // collective: all processes make it, in the same order.
+  unsigned processes() const;
+  bool first_process() const;
+  bool on_any_process(bool flag) const;        // flag of any process, on all
+  int largest_on_processes(int value) const;   // the largest value, on all
 
   Measures measures() const;
   double nonlocal_strain_at(double x, double y) const;  // ε̄ (ε_eq for local models)
@@ -182,6 +191,8 @@ struct RunSummary {
   double peak_differential_stress = 0.0, strain_at_peak = 0.0;
   double max_ekin_over_wext = 0.0, max_ekin_over_work = 0.0;  // largest E_kin/W_ext, E_kin/(W_ext + W_cp)
   bool stopped = false;      // at the minimum load step
+  unsigned processes = 1;
+  bool first_process = true;  // which reports the run (the others return the same figures)
   // Ctrl-C or SIGTERM (signal_number): the curve, a last VTU and the checkpoint are written.
   bool interrupted = false;
   int signal_number = 0;

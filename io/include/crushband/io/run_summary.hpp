@@ -32,6 +32,7 @@ struct RunRecord {
   // largest E_kin/(W_ext + W_cp) at an output; NaN read from a summary written before it existed
   double max_ekin_over_work = std::numeric_limits<double>::quiet_NaN();
   long size = 0;                                        // particles (SPH) or dofs (FEM)
+  long processes = 1;                                   // MPI processes (FEM under mpirun)
   // Wall time by phase of the last invocation (FEM: of the run, SPH: of its step), in the run's
   // order; absent when empty.
   std::vector<std::pair<std::string, double>> phase_seconds;

@@ -1,0 +1,61 @@
+# Two FEM runs of one scene against each other, as made on different numbers of processes:
+#   compare_fem_runs.py RUN_A RUN_B
+# They must take the same load steps (equal γ_a in every row of curve.csv) and agree on every
+# measured column, and on the last VTU's fields (read with meshio), to 1e-6 of the column's (or
+# field's) largest magnitude. The runs differ only in the order of their sums over the
+# processes, about 1e-13 relative; Newton stops at residuals of 1e-8 of its reference, so 1e-6
+# is far above rounding and far below any missing term. Run with Debian's /usr/bin/python3.
+import csv
+import sys
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+import meshio
+import numpy as np
+
+TOLERANCE = 1e-6
+COLUMNS = ["axial_force", "bottom_force", "face_force", "von_mises_q", "max_damage", "kinetic_energy",
+           "external_work", "confinement_work"]
+
+
+def fail(message):
+    sys.exit(f"compare_fem_runs: {message}")
+
+
+def curve(run):
+    with open(run / "curve.csv") as f:
+        return [{k: float(v) for k, v in row.items()} for row in csv.DictReader(f)]
+
+
+def last_vtu(run):
+    datasets = ET.parse(run / "solution.pvd").getroot().iter("DataSet")
+    return meshio.read(run / list(datasets)[-1].get("file"))
+
+
+def relative_difference(a, b):
+    scale = max(np.max(np.abs(a)), 1e-300)
+    return float(np.max(np.abs(a - b))) / scale
+
+
+a_dir, b_dir = Path(sys.argv[1]), Path(sys.argv[2])
+a, b = curve(a_dir), curve(b_dir)
+if len(a) != len(b):
+    fail(f"{len(a)} rows against {len(b)}")
+if any(x["axial_strain"] != y["axial_strain"] for x, y in zip(a, b)):
+    fail("the load steps differ")
+if a[-1]["max_damage"] <= 0.0:
+    fail("the runs never damage: the comparison would not reach the nonlocal terms")
+for column in COLUMNS:
+    d = relative_difference(np.array([r[column] for r in a]), np.array([r[column] for r in b]))
+    if d > TOLERANCE:
+        fail(f"{column} differs by {d:.3g} of its largest value")
+ma, mb = last_vtu(a_dir), last_vtu(b_dir)
+if ma.points.shape != mb.points.shape or relative_difference(ma.points, mb.points) > 1e-12:
+    fail("the last VTUs have different points")
+for field in ["u", "nonlocal_eq_strain", "damage", "eps_acc_p", "stress_yy"]:
+    d = relative_difference(ma.point_data[field], mb.point_data[field])
+    if d > TOLERANCE:
+        fail(f"the last VTU's {field} differs by {d:.3g} of its largest value")
+worst = max(relative_difference(np.array([r[c] for r in a]), np.array([r[c] for r in b])) for c in COLUMNS)
+print(f"compare_fem_runs: {len(a)} rows, the same steps; largest difference {worst:.2g} (bound {TOLERANCE:g}); "
+      f"last VTU fields agree; max damage {a[-1]['max_damage']:.3g}")
