@@ -212,6 +212,9 @@ struct GradientDamageSolver::Impl {
   void sum_over_ranks(double* values, std::size_t n) const;
   void sum_over_ranks(Vector<double>& v) const { sum_over_ranks(v.begin(), v.size()); }
   double max_over_ranks(double value) const;
+  // Whether `failure` (a diagnostic, empty when none) is set on any process; if so, the first
+  // failing process's on all.
+  bool failed_on_any_rank(std::string& failure) const;
   // A cell's average over its points (cell_average) on every process, from the one that owns it.
   double cell_value(const typename Triangulation<2>::active_cell_iterator& cell,
                     const std::function<double(const material::State&)>& f) const;
@@ -648,6 +651,13 @@ double GradientDamageSolver::Impl::max_over_ranks(double value) const {
   return n_ranks == 1 ? value : Utilities::MPI::max(value, communicator);  // exact: no rounding
 }
 
+bool GradientDamageSolver::Impl::failed_on_any_rank(std::string& failure) const {
+  if (n_ranks == 1 || max_over_ranks(failure.empty() ? 0.0 : 1.0) == 0.0) return !failure.empty();
+  for (const std::string& why : Utilities::MPI::all_gather(communicator, failure))
+    if (!why.empty()) return failure = why, true;
+  return true;
+}
+
 double GradientDamageSolver::Impl::cell_value(const typename Triangulation<2>::active_cell_iterator& cell,
                                               const std::function<double(const material::State&)>& f) const {
   double value = owned(cell) ? cell_average(cell, f) : 0.0;
@@ -757,11 +767,9 @@ bool GradientDamageSolver::Impl::assemble(std::string& failure) {
 // The processes' parts of the residuals summed; a failed material update on any process fails
 // the assembly on all, with the first failing process's diagnostic.
 bool GradientDamageSolver::Impl::assembled_on_all_ranks(bool failed, std::string& failure) {
-  if (n_ranks == 1) return !failed;
-  if (max_over_ranks(failed ? 1.0 : 0.0) > 0.0) {
-    for (const std::string& why : Utilities::MPI::all_gather(communicator, failure))
-      if (!why.empty()) return failure = why, false;
-  }
+  std::string why = failed ? failure : std::string();
+  if (failed_on_any_rank(why)) return failure = why, false;
+  if (n_ranks == 1) return true;
   sum_over_ranks(residual);
   sum_over_ranks(full_residual);
   if (dissipation_controlled) sum_over_ranks(dissipation_gradient);
@@ -996,23 +1004,29 @@ GradientDamageSolver::Impl::Convergence GradientDamageSolver::Impl::residual_nor
 // Newton loop with its diagnostic.
 bool GradientDamageSolver::Impl::factorise(NewtonReport& report) {
   TimerOutput::Scope phase(timer, "factorisation");
+  std::string failure;
   try {
     factorisation->factorise(tangent);
   } catch (const std::exception& e) {
-    report.failure = "singular tangent (" + factorisation->name() + "): " + e.what();
-    return false;
+    failure = "singular tangent (" + factorisation->name() + "): " + e.what();
   }
-  return true;
+  if (!failed_on_any_rank(failure)) return true;
+  report.failure = failure;
+  return false;
 }
 
 // x = K⁻¹x with the last factorisation, then the constrained dofs of the increment set; an
 // iterative solve short of its tolerance ends the Newton loop with its diagnostic.
 bool GradientDamageSolver::Impl::solve_increment(Vector<double>& x, NewtonReport& report) {
+  std::string failure;
   try {
     TimerOutput::Scope phase(timer, "solve");
     factorisation->solve(x);
   } catch (const std::exception& e) {
-    report.failure = e.what();
+    failure = e.what();
+  }
+  if (failed_on_any_rank(failure)) {
+    report.failure = failure;
     return false;
   }
   TimerOutput::Scope phase(timer, "constraints");
@@ -1206,11 +1220,9 @@ std::vector<material::State> GradientDamageSolver::Impl::committed_states() cons
 
 // Every process reads the whole history and keeps its cells'.
 void GradientDamageSolver::Impl::restore_states(const std::vector<material::State>& states) {
-  for (auto& points : cell_history)
-    for (unsigned q = 0; q < points.size(); ++q) {
-      const std::size_t index = std::size_t(&points - cell_history.data()) * quadrature.size() + q;
-      points[q]->committed = points[q]->iterate = states[index];
-    }
+  for (std::size_t cell = 0; cell < cell_history.size(); ++cell)
+    for (std::size_t q = 0; q < cell_history[cell].size(); ++q)
+      cell_history[cell][q]->committed = cell_history[cell][q]->iterate = states[cell * quadrature.size() + q];
 }
 
 // L2 projection of a quadrature-point quantity onto continuous Q1 nodal values.
@@ -1459,7 +1471,14 @@ std::vector<CellSample> GradientDamageSolver::cell_samples() const {
 }
 
 void set_threads(int threads) {
-  MultithreadInfo::set_thread_limit(threads > 0 ? unsigned(threads) : numbers::invalid_unsigned_int);
+  if (threads > 0) return MultithreadInfo::set_thread_limit(unsigned(threads));
+  if (!Utilities::MPI::job_supports_mpi()) return MultithreadInfo::set_thread_limit(numbers::invalid_unsigned_int);
+  // The cores of this node shared among the run's processes on it.
+  MPI_Comm node;
+  MPI_Comm_split_type(MPI_COMM_WORLD, MPI_COMM_TYPE_SHARED, 0, MPI_INFO_NULL, &node);
+  const unsigned on_node = Utilities::MPI::n_mpi_processes(node);
+  MPI_Comm_free(&node);
+  MultithreadInfo::set_thread_limit(std::max(1u, MultithreadInfo::n_cores() / on_node));
 }
 
 std::vector<double> GradientDamageSolver::nodal_field(const std::string& name) const {

@@ -170,7 +170,8 @@ LoadPathResult follow_load_path(GradientDamageSolver& solver, const scene::Scene
                                 const std::function<bool(const NewtonReport&, double, double)>& on_step,
                                 bool verbose = false);
 
-// Threads for assembly (deal.II's WorkStream); 0: all cores.
+// Threads for assembly (deal.II's WorkStream) of each process; 0: all cores, shared among the
+// run's processes on this node.
 void set_threads(int threads);
 
 struct RunOptions {
