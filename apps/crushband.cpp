@@ -174,7 +174,9 @@ int run_fem_run(const FemRunCommand& c, const Build& build) {
             << "\n"
             << "peak q_d = " << r.peak_differential_stress * 1e-6 << " MPa at gamma_a = " << 100.0 * r.strain_at_peak
             << " %\n"
-            << "wrote " << out.string() << "/{curve.csv, solution.pvd, solution_*.vtu, final_cells.csv, checkpoint"
+            << "wrote " << out.string() << "/{curve.csv, solution.pvd, "
+            << (r.processes > 1 ? "solution_*.pvtu + solution_*.<process>.vtu" : "solution_*.vtu")
+            << ", final_cells.csv, checkpoint"
             << (figures ? ", force_strain.png, final_state.png, each with its .pdf and .gp" : "") << "}\n"
             << r.phase_table;
   if (r.interrupted) std::cout << "continue with: crushband fem --resume " << out.string() << "\n";

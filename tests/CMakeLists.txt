@@ -96,6 +96,8 @@ crushband_scene_script(e2e.paper_quick paper_quick.sh e2e 300)
 # the damage map with its default reader, and the test skips where ParaView is missing.
 crushband_scene_script(e2e.client_outputs client_outputs.sh e2e 300)
 crushband_scene_script(long.paraview_render paraview_render_long.sh long 600 SKIP_RETURN_CODE 77)
+# ParaView's default reader on the pvtu series of 2 processes against the VTU series of 1.
+crushband_scene_script(long.paraview_fem_series paraview_fem_series_long.sh long 300 SKIP_RETURN_CODE 77)
 
 add_test(NAME e2e.standalone COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/standalone.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(e2e.standalone PROPERTIES LABELS e2e TIMEOUT 60)

@@ -200,7 +200,6 @@ struct GradientDamageSolver::Impl {
   void setup_projection();             // the Q1 dofs and mass matrix of the L2 projection for output
   void setup_dof_maps();               // which dofs are ε̄, u_y, on a platen; the neck gauge; u and ε̄ shapes
   void setup_quadrature_history();     // σ0, p_c0, the E scale and JxW at every point
-  void assemble_mass_matrix();         // the consistent mass of the u shapes (dynamics)
   types::global_dof_index pinned_x_dof() const;         // u_x pinned against rigid translation
   types::global_dof_index uy_dof_near(double y) const;  // u_y of the vertex nearest (0, y)
   template <class F>
@@ -265,7 +264,7 @@ struct GradientDamageSolver::Impl {
   Vector<double> project(const std::function<double(const material::State&)>& f) const;  // L2 to Q1
   static const std::vector<std::pair<std::string, std::function<double(const material::State&)>>>&
   output_fields();  // the projected fields' names and values
-  double kinetic_energy() const;  // ½ vᵀMv, in a fixed order
+  double kinetic_energy() const;  // ½ vᵀMv = ½ ∫ρ|v|², summed over the processes
   double cell_average(const typename Triangulation<2>::active_cell_iterator& cell,
                       const std::function<double(const material::State&)>& f) const;  // over its points
   typename Triangulation<2>::active_cell_iterator cell_around(double x, double y) const;  // holding (x, y)
@@ -321,12 +320,13 @@ struct GradientDamageSolver::Impl {
   AffineConstraints<double> hanging, increment_constraints;
   SparsityPattern sparsity;
   SparseMatrix<double> tangent;
-  // Of `tangent` (this process's cells), by [fem] linear_solver, what depends on the pattern
-  // alone kept for the run; the matrix rows of owned_dofs are this process's.
+  // The factorisation of the processes' `tangent`s (each of its own cells' pattern), by [fem]
+  // linear_solver, what depends on the pattern alone kept for the run; the matrix rows of
+  // owned_dofs are this process's.
   IndexSet owned_dofs;
   std::unique_ptr<TangentFactorisation> factorisation;
-  // The tangent without constraints, for the derivatives of the platen reaction that the
-  // dissipation control needs, and the indicator of the top platen's u_y dofs.
+  // The tangent without constraints (this process's cells), for the derivatives of the platen
+  // reaction that the path controls need, and the indicator of the top platen's u_y dofs.
   SparsityPattern full_sparsity;
   SparseMatrix<double> full_tangent;
   Vector<double> top_indicator;
@@ -354,11 +354,10 @@ struct GradientDamageSolver::Impl {
   double time = 0.0;  // Σ dt of the committed steps
 
   // Dynamics: ρ0 × [sph] density_scale, the platen at platen_speed × [sph] speed_scale (the SPH
-  // run's values), the committed v_n and a_n, the iterate's a_n+1 and inertia, the consistent mass.
+  // run's values), the committed v_n and a_n, the iterate's a_n+1 and inertia.
   double density = 0.0, platen_velocity = 0.0;
   double step_time = 0.0, dynamic_time = 0.0;  // Δt of the step, Σ Δt committed [s]
   Vector<double> velocity, acceleration, iterate_acceleration, inertia_field;
-  SparseMatrix<double> mass_matrix;
   std::vector<bool> is_platen_dof;  // displacement dofs the platens prescribe
   std::vector<unsigned> u_shapes, nonlocal_shapes;  // the cell's shape functions of u and of ε̄
   // Work and dissipation summed over the committed steps [J/m] (energy.hpp, docs/model.md §3).
@@ -447,7 +446,6 @@ void GradientDamageSolver::Impl::setup_system() {
   setup_projection();
   setup_dof_maps();
   setup_quadrature_history();
-  if (dynamic) assemble_mass_matrix();
 }
 
 void GradientDamageSolver::Impl::setup_dofs_and_constraints() {
@@ -496,18 +494,25 @@ void GradientDamageSolver::Impl::partition_by_dofs() {
   }
 }
 
+// The tangents a process assembles have the pattern of its own cells, so that its memory and its
+// copy into the linear solver are its share of the mesh's; the solver's rows are preallocated
+// with the columns of all cells, since other processes' cells add to them.
 void GradientDamageSolver::Impl::setup_matrices() {
-  DynamicSparsityPattern dsp(dof_handler.n_dofs());
-  DoFTools::make_sparsity_pattern(dof_handler, dsp, increment_constraints, false);
+  const types::global_dof_index n = dof_handler.n_dofs();
+  const types::subdomain_id own_cells = n_ranks == 1 ? numbers::invalid_subdomain_id : types::subdomain_id(rank);
+  DynamicSparsityPattern dsp(n);
+  DoFTools::make_sparsity_pattern(dof_handler, dsp, increment_constraints, false, own_cells);
   sparsity.copy_from(dsp);
   tangent.reinit(sparsity);
-  if (path_controlled || dynamic) {
-    DynamicSparsityPattern full_dsp(dof_handler.n_dofs());
-    DoFTools::make_sparsity_pattern(dof_handler, full_dsp);
+  if (path_controlled) {
+    DynamicSparsityPattern full_dsp(n);
+    DoFTools::make_sparsity_pattern(dof_handler, full_dsp, AffineConstraints<double>(), true, own_cells);
     full_sparsity.copy_from(full_dsp);
+    full_tangent.reinit(full_sparsity);
   }
-  if (path_controlled) full_tangent.reinit(full_sparsity);
-  factorisation = make_tangent_factorisation(settings, owned_dofs, communicator);
+  DynamicSparsityPattern rows(n, n, owned_dofs);
+  DoFTools::make_sparsity_pattern(dof_handler, rows, increment_constraints, false);
+  factorisation = make_tangent_factorisation(settings, rows, communicator);
   for (auto* v : {&solution, &committed_solution, &residual, &full_residual, &committed_full_residual,
                   &dissipation_gradient, &velocity, &acceleration, &iterate_acceleration, &inertia_field, &line_start})
     v->reinit(dof_handler.n_dofs());
@@ -593,14 +598,6 @@ void GradientDamageSolver::Impl::setup_quadrature_history() {
       }
     }
   }
-}
-
-// M = ∫ ρ φ_i·φ_j, unconstrained: E_kin = ½ vᵀMv.
-void GradientDamageSolver::Impl::assemble_mass_matrix() {
-  mass_matrix.reinit(full_sparsity);
-  // Every component's ∫ φ_i·φ_j; the ε̄ block never counts, since v is 0 there.
-  MatrixCreator::create_mass_matrix(dof_handler, quadrature, mass_matrix);
-  mass_matrix *= density;
 }
 
 // u_x of the bottom vertex nearest x = 0 (vertex dofs of the system: u_x, u_y, then ε̄).
@@ -1265,17 +1262,22 @@ GradientDamageSolver::Impl::output_fields() {
   return fields;
 }
 
-// ½ vᵀMv summed row by row in one thread (deal.II's matrix_norm_square sums in threads, whose
-// order, and so the last bits, changes from run to run).
+// ½ vᵀMv with the consistent mass M = ∫ρ φ_i·φ_j, as ½ ∫ρ|v_h|² over this process's cells in
+// cell order (one thread, so the same bits every run), summed over the processes: the assembly's
+// Gauss rule integrates |v_h|² exactly on the (affine) cells.
 double GradientDamageSolver::Impl::kinetic_energy() const {
+  FEValues<2> values(fe, quadrature, update_values | update_JxW_values);
+  std::vector<Tensor<1, 2>> v(quadrature.size());
   double sum = 0.0;
-  for (types::global_dof_index i = 0; i < velocity.size(); ++i) {
-    double row = 0.0;
-    for (auto entry = mass_matrix.begin(i); entry != mass_matrix.end(i); ++entry)
-      row += entry->value() * velocity(entry->column());
-    sum += velocity(i) * row;
+  for (const auto& cell : dof_handler.active_cell_iterators()) {
+    if (!owned(cell)) continue;
+    values.reinit(cell);
+    values[displacement].get_function_values(velocity, v);
+    for (unsigned q = 0; q < quadrature.size(); ++q) sum += v[q].norm_square() * values.JxW(q);
   }
-  return 0.5 * sum;
+  sum *= 0.5 * density;
+  sum_over_ranks(&sum, 1);
+  return sum;
 }
 
 // Cell values of the state (averages over the cell's points) for output and sampling.
@@ -1534,10 +1536,12 @@ double GradientDamageSolver::width() const { return impl_->scene.geometry.width;
 double GradientDamageSolver::height() const { return impl_->scene.geometry.height; }
 double GradientDamageSolver::time() const { return impl_->time; }
 
-void GradientDamageSolver::write_vtu(const std::filesystem::path& file) const {
+std::string GradientDamageSolver::write_snapshot(const std::filesystem::path& folder, std::size_t index) const {
   const Impl& m = *impl_;
   DataOut<2> out;
   out.attach_dof_handler(m.dof_handler);
+  out.set_cell_selection(
+      [&m](const typename Triangulation<2>::cell_iterator& cell) { return cell->is_active() && m.owned(cell); });
   std::vector<std::string> names = {"u", "u", "nonlocal_eq_strain"};
   std::vector<DataComponentInterpretation::DataComponentInterpretation> kinds = {
       DataComponentInterpretation::component_is_part_of_vector, DataComponentInterpretation::component_is_part_of_vector,
@@ -1546,7 +1550,6 @@ void GradientDamageSolver::write_vtu(const std::filesystem::path& file) const {
   // The material state projected to nodes (L2, continuous Q1), one field each.
   std::vector<Vector<double>> nodal;
   for (const auto& [name, f] : Impl::output_fields()) nodal.push_back(m.project(f));
-  if (m.rank != 0) return;  // the fields are whole on every process; one writes them
   for (std::size_t k = 0; k < nodal.size(); ++k)
     out.add_data_vector(m.projection_dofs, nodal[k], Impl::output_fields()[k].first);
   out.build_patches(unsigned(m.settings.degree_displacement));
@@ -1555,9 +1558,24 @@ void GradientDamageSolver::write_vtu(const std::filesystem::path& file) const {
   flags.physical_units = {{"u", "m"}, {"stress_xx", "Pa"}, {"stress_yy", "Pa"}, {"stress_zz", "Pa"},
                           {"stress_xy", "Pa"}, {"pc", "Pa"}};
   out.set_flags(flags);
-  std::ofstream vtu(file);
-  out.write_vtu(vtu);
-  if (!vtu) throw std::runtime_error(file.string() + ": cannot write");
+  const std::string stem = "solution_" + std::to_string(index);
+  std::string listed = stem + ".vtu", failure;
+  try {
+    if (m.n_ranks == 1) {
+      std::ofstream vtu(folder / listed);
+      out.write_vtu(vtu);
+      if (!vtu) failure = (folder / listed).string() + ": cannot write";
+    } else {
+      listed = std::filesystem::path(out.write_vtu_with_pvtu_record(folder.string() + "/", "solution", unsigned(index),
+                                                                    m.communicator, numbers::invalid_unsigned_int, 0))
+                   .filename()
+                   .string();
+    }
+  } catch (const std::exception& e) {
+    failure = folder.string() + ": cannot write " + stem + " (" + e.what() + ")";
+  }
+  if (m.failed_on_any_rank(failure)) throw std::runtime_error(failure);
+  return listed;
 }
 
 }  // namespace crushband::fem

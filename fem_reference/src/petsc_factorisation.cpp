@@ -6,6 +6,7 @@
 #include <deal.II/base/index_set.h>
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/multithread_info.h>
+#include <deal.II/lac/dynamic_sparsity_pattern.h>
 #include <deal.II/lac/petsc_sparse_matrix.h>
 
 #include <petscksp.h>
@@ -45,11 +46,17 @@ struct RuntimeStarted {
   RuntimeStarted() { start_parallel_runtime(); }
 };
 
-// The processes' tangents summed into a PETSc matrix of the same pattern, rows distributed as
-// `owned_rows`, and a KSP on it; the subclasses choose the method.
+// The processes' tangents summed into a PETSc matrix whose rows are distributed as those of
+// `rows_pattern` and preallocated from it, and a KSP on it; the subclasses choose the method.
 class PetscTangent : private RuntimeStarted, public TangentFactorisation {
  public:
-  PetscTangent(const IndexSet& owned_rows, MPI_Comm communicator) : owned(owned_rows), communicator(communicator) {
+  PetscTangent(const DynamicSparsityPattern& rows_pattern, MPI_Comm communicator)
+      : owned(rows_pattern.row_index_set()), communicator(communicator) {
+    if (!owned.is_contiguous()) throw std::logic_error("PETSc's rows of a process must be contiguous");
+    petsc_matrix.reinit(owned, owned, rows_pattern, communicator);
+    check(VecCreateMPI(communicator, PetscInt(owned.n_elements()), PetscInt(owned.size()), &rhs), "VecCreateMPI");
+    check(VecDuplicate(rhs, &x), "VecDuplicate");
+    check(VecScatterCreateToAll(x, &to_all, &x_all), "VecScatterCreateToAll");
     check(KSPCreate(communicator, &ksp), "KSPCreate");
     check(KSPGetPC(ksp, &pc), "KSPGetPC");
   }
@@ -104,19 +111,11 @@ class PetscTangent : private RuntimeStarted, public TangentFactorisation {
   PETScWrappers::MPI::SparseMatrix petsc_matrix;
 
  private:
-  // The pattern on the first call, then this process's values added row by row (the zeros left
-  // out: on N processes most entries of another's rows are), summed over the processes.
+  // This process's matrix (of its own cells) added row by row, summed over the processes; the
+  // rows its cells do not touch are empty.
   void copy_values(const SparseMatrix<double>& matrix) {
-    const auto n = matrix.m();
-    if (!rhs) {
-      if (!owned.is_contiguous()) throw std::logic_error("PETSc's rows of a process must be contiguous");
-      petsc_matrix.reinit(owned, owned, matrix.get_sparsity_pattern(), communicator);
-      check(VecCreateMPI(communicator, PetscInt(owned.n_elements()), PetscInt(n), &rhs), "VecCreateMPI");
-      check(VecDuplicate(rhs, &x), "VecDuplicate");
-      check(VecScatterCreateToAll(x, &to_all, &x_all), "VecScatterCreateToAll");
-    }
     petsc_matrix = 0.0;
-    for (SparsityPattern::size_type row = 0; row < n; ++row) {
+    for (SparsityPattern::size_type row = 0; row < matrix.m(); ++row) {
       columns.clear();
       values.clear();
       for (auto entry = matrix.begin(row); entry != matrix.end(row); ++entry) {
@@ -137,7 +136,8 @@ class PetscTangent : private RuntimeStarted, public TangentFactorisation {
 
 class MumpsFactorisation final : public PetscTangent {
  public:
-  MumpsFactorisation(const IndexSet& owned_rows, MPI_Comm communicator) : PetscTangent(owned_rows, communicator) {
+  MumpsFactorisation(const DynamicSparsityPattern& rows_pattern, MPI_Comm communicator)
+      : PetscTangent(rows_pattern, communicator) {
     check(KSPSetType(ksp, KSPPREONLY), "KSPSetType");
     check(PCSetType(pc, PCLU), "PCSetType");
     check(PCFactorSetMatSolverType(pc, MATSOLVERMUMPS), "PCFactorSetMatSolverType");
@@ -160,8 +160,8 @@ class MumpsFactorisation final : public PetscTangent {
 
 class GmresAmgSolver final : public PetscTangent {
  public:
-  GmresAmgSolver(double relative_tolerance, const IndexSet& owned_rows, MPI_Comm communicator)
-      : PetscTangent(owned_rows, communicator), tolerance(relative_tolerance) {
+  GmresAmgSolver(double relative_tolerance, const DynamicSparsityPattern& rows_pattern, MPI_Comm communicator)
+      : PetscTangent(rows_pattern, communicator), tolerance(relative_tolerance) {
     check(KSPSetType(ksp, KSPGMRES), "KSPSetType");
     check(KSPSetPCSide(ksp, PC_RIGHT), "KSPSetPCSide");
     check(KSPSetNormType(ksp, KSP_NORM_UNPRECONDITIONED), "KSPSetNormType");
@@ -196,21 +196,24 @@ class GmresAmgSolver final : public PetscTangent {
 
 }  // namespace
 
-std::unique_ptr<TangentFactorisation> make_mumps_factorisation(const IndexSet& owned_rows, MPI_Comm communicator) {
-  return std::make_unique<MumpsFactorisation>(owned_rows, communicator);
+std::unique_ptr<TangentFactorisation> make_mumps_factorisation(const DynamicSparsityPattern& rows_pattern,
+                                                               MPI_Comm communicator) {
+  return std::make_unique<MumpsFactorisation>(rows_pattern, communicator);
 }
 
-std::unique_ptr<TangentFactorisation> make_gmres_amg_solver(double relative_tolerance, const IndexSet& owned_rows,
+std::unique_ptr<TangentFactorisation> make_gmres_amg_solver(double relative_tolerance,
+                                                            const DynamicSparsityPattern& rows_pattern,
                                                             MPI_Comm communicator) {
-  return std::make_unique<GmresAmgSolver>(relative_tolerance, owned_rows, communicator);
+  return std::make_unique<GmresAmgSolver>(relative_tolerance, rows_pattern, communicator);
 }
 
 std::unique_ptr<TangentFactorisation> make_tangent_factorisation(const scene::FemSettings& settings,
-                                                                 const IndexSet& owned_rows, MPI_Comm communicator) {
+                                                                 const DynamicSparsityPattern& rows_pattern,
+                                                                 MPI_Comm communicator) {
   switch (settings.linear_solver) {
-    case scene::LinearSolver::mumps: return make_mumps_factorisation(owned_rows, communicator);
+    case scene::LinearSolver::mumps: return make_mumps_factorisation(rows_pattern, communicator);
     case scene::LinearSolver::gmres_amg:
-      return make_gmres_amg_solver(settings.linear_tolerance, owned_rows, communicator);
+      return make_gmres_amg_solver(settings.linear_tolerance, rows_pattern, communicator);
     case scene::LinearSolver::umfpack: break;
   }
   return make_umfpack_factorisation();

@@ -259,9 +259,7 @@ RunSummary run_in_folder(const scene::Scene& scene, const RunOptions& o) {
   };
   auto snapshot = [&](double strain) {
     solver.timed("output", [&] {
-      const std::string name = "solution_" + std::to_string(p.outputs.size()) + ".vtu";
-      solver.write_vtu(o.out / name);
-      p.outputs.emplace_back(strain, name);
+      p.outputs.emplace_back(strain, solver.write_snapshot(o.out, p.outputs.size()));
       if (writes) write_pvd(o.out / "solution.pvd", p.outputs);
     });
   };

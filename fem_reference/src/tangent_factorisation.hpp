@@ -3,7 +3,7 @@
 // its preconditioner set up) once per iteration and then solved for one or more right-hand sides
 // (the bordered Newton of the path controls solves two). The sparsity pattern stays that of the
 // first call for the whole run, so what depends on it alone is done once.
-#include <deal.II/base/index_set.h>
+#include <deal.II/lac/dynamic_sparsity_pattern.h>
 #include <deal.II/lac/sparse_matrix.h>
 #include <deal.II/lac/vector.h>
 
@@ -20,8 +20,8 @@ class TangentFactorisation {
  public:
   virtual ~TangentFactorisation() = default;
   // Of `matrix`, whose pattern must be that of the first call; on N processes, the sum of the
-  // processes' matrices (each assembles its cells). Throws std::runtime_error whose message says
-  // "singular" when the matrix is.
+  // processes' matrices (each assembles its own cells, into a pattern of those cells). Throws
+  // std::runtime_error whose message says "singular" when the matrix is.
   virtual void factorise(const dealii::SparseMatrix<double>& matrix) = 0;
   // x = A⁻¹ b in place with the last factorisation, b and x whole on every process; throws
   // std::runtime_error when an iterative solver does not reach its tolerance.
@@ -34,17 +34,18 @@ class TangentFactorisation {
 // UMFPACK with its symbolic analysis kept for the run (umfpack_factorisation.cpp).
 std::unique_ptr<TangentFactorisation> make_umfpack_factorisation();
 // MUMPS's LU, or GMRES with BoomerAMG to the relative tolerance, through PETSc
-// (petsc_factorisation.cpp), over the processes of `communicator`, this one owning the matrix
-// rows `owned_rows` (contiguous; all rows on one process). MPI and PETSc start on the first call
+// (petsc_factorisation.cpp), over the processes of `communicator`. `rows_pattern` holds this
+// process's matrix rows (its row_index_set(), contiguous; all rows on one process), each with the
+// columns of all cells, which preallocate PETSc's matrix. MPI and PETSc start on the first call
 // (parallel_runtime.hpp).
-std::unique_ptr<TangentFactorisation> make_mumps_factorisation(const dealii::IndexSet& owned_rows,
+std::unique_ptr<TangentFactorisation> make_mumps_factorisation(const dealii::DynamicSparsityPattern& rows_pattern,
                                                                MPI_Comm communicator);
 std::unique_ptr<TangentFactorisation> make_gmres_amg_solver(double relative_tolerance,
-                                                            const dealii::IndexSet& owned_rows,
+                                                            const dealii::DynamicSparsityPattern& rows_pattern,
                                                             MPI_Comm communicator);
-// The one [fem] linear_solver asks for.
+// The one [fem] linear_solver asks for (UMFPACK does not read the pattern).
 std::unique_ptr<TangentFactorisation> make_tangent_factorisation(const scene::FemSettings& settings,
-                                                                 const dealii::IndexSet& owned_rows,
+                                                                 const dealii::DynamicSparsityPattern& rows_pattern,
                                                                  MPI_Comm communicator);
 
 }  // namespace crushband::fem

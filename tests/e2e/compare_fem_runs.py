@@ -1,8 +1,10 @@
 # Two FEM runs of one scene against each other, as made on different numbers of processes:
 #   compare_fem_runs.py RUN_A RUN_B
 # They must take the same load steps (equal γ_a in every row of curve.csv) and agree on every
-# measured column, and on the last VTU's fields (read with meshio), to 1e-6 of the column's (or
-# field's) largest magnitude. The runs differ only in the order of their sums over the
+# measured column, and on the last snapshot's fields (read with meshio), to 1e-6 of the column's
+# (or field's) largest magnitude. A snapshot of N processes is a pvtu whose pieces (one per
+# process) meshio reads one by one: every cell in exactly one piece, so the pieces' points joined
+# are a one-process VTU's in another order, and both are compared sorted by position. The runs differ only in the order of their sums over the
 # processes, about 1e-13 relative; Newton stops at residuals of 1e-8 of its reference, so 1e-6
 # is far above rounding and far below any missing term. Run with Debian's /usr/bin/python3.
 import csv
@@ -14,6 +16,7 @@ import meshio
 import numpy as np
 
 TOLERANCE = 1e-6
+FIELDS = ["u", "nonlocal_eq_strain", "damage", "eps_acc_p", "stress_yy"]
 COLUMNS = ["axial_force", "bottom_force", "face_force", "von_mises_q", "max_damage", "kinetic_energy",
            "external_work", "confinement_work"]
 
@@ -27,9 +30,18 @@ def curve(run):
         return [{k: float(v) for k, v in row.items()} for row in csv.DictReader(f)]
 
 
-def last_vtu(run):
-    datasets = ET.parse(run / "solution.pvd").getroot().iter("DataSet")
-    return meshio.read(run / list(datasets)[-1].get("file"))
+def last_snapshot(run):
+    """The last snapshot's points and point fields, sorted by position, and how many pieces."""
+    file = run / list(ET.parse(run / "solution.pvd").getroot().iter("DataSet"))[-1].get("file")
+    pieces = [file] if file.suffix == ".vtu" else [run / p.get("Source") for p in ET.parse(file).iter("Piece")]
+    meshes = [meshio.read(p) for p in pieces]
+    points = np.concatenate([m.points for m in meshes])
+    fields = {f: np.concatenate([m.point_data[f] for m in meshes]) for f in FIELDS}
+    # A point shared by cells is written once per cell, with the same values; positions rounded
+    # far below the element size (2 mm) so that one point's copies sort together.
+    key = np.round(points / np.max(np.abs(points)), 9)
+    order = np.lexsort((key[:, 1], key[:, 0]))
+    return points[order], {f: v[order] for f, v in fields.items()}, len(pieces)
 
 
 def relative_difference(a, b):
@@ -49,13 +61,13 @@ for column in COLUMNS:
     d = relative_difference(np.array([r[column] for r in a]), np.array([r[column] for r in b]))
     if d > TOLERANCE:
         fail(f"{column} differs by {d:.3g} of its largest value")
-ma, mb = last_vtu(a_dir), last_vtu(b_dir)
-if ma.points.shape != mb.points.shape or relative_difference(ma.points, mb.points) > 1e-12:
-    fail("the last VTUs have different points")
-for field in ["u", "nonlocal_eq_strain", "damage", "eps_acc_p", "stress_yy"]:
-    d = relative_difference(ma.point_data[field], mb.point_data[field])
+(pa, fa, na), (pb, fb, nb) = last_snapshot(a_dir), last_snapshot(b_dir)
+if pa.shape != pb.shape or relative_difference(pa, pb) > 1e-12:
+    fail(f"the last snapshots have different points ({len(pa)} in {na} pieces, {len(pb)} in {nb})")
+for field in FIELDS:
+    d = relative_difference(fa[field], fb[field])
     if d > TOLERANCE:
-        fail(f"the last VTU's {field} differs by {d:.3g} of its largest value")
+        fail(f"the last snapshot's {field} differs by {d:.3g} of its largest value")
 worst = max(relative_difference(np.array([r[c] for r in a]), np.array([r[c] for r in b])) for c in COLUMNS)
 print(f"compare_fem_runs: {len(a)} rows, the same steps; largest difference {worst:.2g} (bound {TOLERANCE:g}); "
-      f"last VTU fields agree; max damage {a[-1]['max_damage']:.3g}")
+      f"the last snapshots' fields agree ({na} and {nb} pieces); max damage {a[-1]['max_damage']:.3g}")

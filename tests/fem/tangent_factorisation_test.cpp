@@ -31,6 +31,7 @@ struct FiniteElementPattern {
   FESystem<2> fe{FE_Q<2>(2), 2, FE_Q<2>(1), 1};
   DoFHandler<2> dofs;
   SparsityPattern pattern;
+  DynamicSparsityPattern rows;  // all rows, for PETSc's preallocation
   FiniteElementPattern() {
     GridGenerator::subdivided_hyper_rectangle(mesh, {7, 14}, Point<2>(0, 0), Point<2>(7e-3, 14e-3));
     dofs.reinit(mesh);
@@ -39,6 +40,8 @@ struct FiniteElementPattern {
     DynamicSparsityPattern dsp(dofs.n_dofs());
     DoFTools::make_sparsity_pattern(dofs, dsp);
     pattern.copy_from(dsp);
+    rows.reinit(dofs.n_dofs(), dofs.n_dofs(), complete_index_set(dofs.n_dofs()));
+    DoFTools::make_sparsity_pattern(dofs, rows);
   }
 };
 
@@ -69,7 +72,7 @@ double solution_error(TangentFactorisation& lu, const SparseMatrix<double>& a, s
 
 struct Backend {
   const char* name;
-  std::function<std::unique_ptr<TangentFactorisation>(const IndexSet&)> make;  // of the rows
+  std::function<std::unique_ptr<TangentFactorisation>(const DynamicSparsityPattern&)> make;  // of the rows
   // ‖x − x_exact‖∞ bound at cond ≲ 10: round-off for the LUs; for GMRES, stopped at a relative
   // residual of 1e-12, cond · 1e-12 · ‖x‖₂ with ‖x‖₂ ≤ √n ≈ 40.
   double error_bound;
@@ -84,7 +87,7 @@ TEST_P(LinearSolver, SolvesAFiniteElementSystemAndItsRefactorisationWithNewValue
   FiniteElementPattern fe;
   SparseMatrix<double> a(fe.pattern);
   std::mt19937 random(2026);
-  const auto lu = GetParam().make(complete_index_set(fe.dofs.n_dofs()));
+  const auto lu = GetParam().make(fe.rows);
   fill_diagonally_dominant(a, random);
   EXPECT_LT(solution_error(*lu, a, random), GetParam().error_bound);
   fill_diagonally_dominant(a, random);
@@ -100,7 +103,7 @@ TEST_P(LinearSolver, ASingularMatrixThrowsNamingIt) {
   std::mt19937 random(7);
   fill_diagonally_dominant(a, random);
   for (auto e = a.begin(3); e != a.end(3); ++e) e->value() = 0.0;
-  const auto lu = GetParam().make(complete_index_set(fe.dofs.n_dofs()));
+  const auto lu = GetParam().make(fe.rows);
   const bool iterative = lu->name().find("GMRES") != std::string::npos;
   try {
     lu->factorise(a);
@@ -119,9 +122,13 @@ TEST_P(LinearSolver, ASingularMatrixThrowsNamingIt) {
 INSTANTIATE_TEST_SUITE_P(
     Backends, LinearSolver,
     testing::Values(
-        Backend{"umfpack", [](const IndexSet&) { return fem::make_umfpack_factorisation(); }, 1e-12},
-        Backend{"mumps", [](const IndexSet& rows) { return fem::make_mumps_factorisation(rows, MPI_COMM_WORLD); },
+        Backend{"umfpack", [](const DynamicSparsityPattern&) { return fem::make_umfpack_factorisation(); }, 1e-12},
+        Backend{"mumps",
+                [](const DynamicSparsityPattern& rows) { return fem::make_mumps_factorisation(rows, MPI_COMM_WORLD); },
                 1e-12},
         Backend{"gmres_amg",
-                [](const IndexSet& rows) { return fem::make_gmres_amg_solver(1e-12, rows, MPI_COMM_WORLD); }, 1e-10}),
+                [](const DynamicSparsityPattern& rows) {
+                  return fem::make_gmres_amg_solver(1e-12, rows, MPI_COMM_WORLD);
+                },
+                1e-10}),
     [](const testing::TestParamInfo<Backend>& info) { return std::string(info.param.name); });

@@ -125,8 +125,12 @@ class GradientDamageSolver {
   std::vector<PhaseTime> phase_times() const;
   std::string phase_table() const;  // TimerOutput's summary table and the material update's line
   void timed(const std::string& phase, const std::function<void()>& work) const;
-  // The VTU carries the physical time (VTK's TIME field data) and the units of u and the stresses.
-  void write_vtu(const std::filesystem::path& file) const;
+  // Snapshot `index` of the fields into `folder`, collectively: solution_<index>.vtu on one
+  // process; on N, each process's cells in solution_<index>.<rank>.vtu and their index
+  // solution_<index>.pvtu (ParaView's parallel VTU). Returns the file a pvd lists. The VTUs carry
+  // the physical time (VTK's TIME field data) and the units of u and the stresses; a write that
+  // fails on any process throws on all.
+  std::string write_snapshot(const std::filesystem::path& folder, std::size_t index) const;
 
  private:
   struct Impl;
