@@ -152,7 +152,7 @@ struct FemRunCommand {
 void add_fem_run(CLI::App& app, FemRunCommand& c, CLI::App*& sub) {
   sub = app.add_subcommand("fem", "Run the deal.II gradient-damage reference on a scene's [fem] section");
   add_run_arguments(sub, c.a, "out/<scene name>_fem");
-  sub->add_option("--threads", c.threads, "assembly threads of each process (default 0: the cores, shared among the processes on the node)")->check(in(scene::Range::non_negative()));
+  sub->add_option("--threads", c.threads, "assembly threads of each process (default 0: the cores it is bound to, shared among the processes on the node)")->check(in(scene::Range::non_negative()));
   sub->add_flag("--verbose", c.verbose, "print the Newton residuals (u, nonlocal) of every load step");
 }
 

@@ -50,6 +50,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <sched.h>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -1472,15 +1473,25 @@ std::vector<CellSample> GradientDamageSolver::cell_samples() const {
   return out;
 }
 
-void set_threads(int threads) {
-  if (threads > 0) return MultithreadInfo::set_thread_limit(unsigned(threads));
-  if (!Utilities::MPI::job_supports_mpi()) return MultithreadInfo::set_thread_limit(numbers::invalid_unsigned_int);
-  // The cores of this node shared among the run's processes on it.
-  MPI_Comm node;
-  MPI_Comm_split_type(MPI_COMM_WORLD, MPI_COMM_TYPE_SHARED, 0, MPI_INFO_NULL, &node);
-  const unsigned on_node = Utilities::MPI::n_mpi_processes(node);
-  MPI_Comm_free(&node);
-  MultithreadInfo::set_thread_limit(std::max(1u, MultithreadInfo::n_cores() / on_node));
+unsigned set_threads(int threads) {
+  if (threads > 0) {
+    MultithreadInfo::set_thread_limit(unsigned(threads));
+    return MultithreadInfo::n_threads();
+  }
+  // deal.II counts the machine's cores; a process bound to fewer (by mpirun, taskset or a
+  // scheduler) would run several threads on one core.
+  cpu_set_t bound;
+  unsigned cores = MultithreadInfo::n_cores();
+  if (sched_getaffinity(0, sizeof bound, &bound) == 0) cores = std::min(cores, unsigned(std::max(1, CPU_COUNT(&bound))));
+  if (Utilities::MPI::job_supports_mpi()) {  // the node's cores shared among the run's processes on it
+    MPI_Comm node;
+    MPI_Comm_split_type(MPI_COMM_WORLD, MPI_COMM_TYPE_SHARED, 0, MPI_INFO_NULL, &node);
+    const unsigned on_node = Utilities::MPI::n_mpi_processes(node);
+    MPI_Comm_free(&node);
+    cores = std::min(cores, std::max(1u, MultithreadInfo::n_cores() / on_node));
+  }
+  MultithreadInfo::set_thread_limit(cores);
+  return MultithreadInfo::n_threads();
 }
 
 std::vector<double> GradientDamageSolver::nodal_field(const std::string& name) const {

@@ -10,6 +10,7 @@
 #include <fstream>
 #include <functional>
 #include <map>
+#include <sched.h>
 
 #include "crushband/fem/checkpoint.hpp"
 #include "crushband/fem/gradient_damage.hpp"
@@ -626,4 +627,25 @@ TEST(Fem, ACorruptedOrForeignCheckpointIsRefused) {
   EXPECT_NE(message(other).find("checkpoint written for another scene"), std::string::npos) << message(other);
   EXPECT_EQ(message(s), "accepted");
   std::filesystem::remove(file);
+}
+
+// `--threads 0` takes the cores the process may run on: mpirun binds each process to one core (N ≤
+// 2), and deal.II's own count (the machine's cores) would then start threads that share it.
+TEST(Fem, TheDefaultThreadsAreTheCoresTheProcessIsBoundTo) {
+  cpu_set_t all;
+  ASSERT_EQ(sched_getaffinity(0, sizeof all, &all), 0);
+  if (CPU_COUNT(&all) < 2) GTEST_SKIP() << "one core: a binding to one changes nothing";
+  cpu_set_t one;
+  CPU_ZERO(&one);
+  for (int cpu = 0; cpu < CPU_SETSIZE; ++cpu)
+    if (CPU_ISSET(cpu, &all)) {
+      CPU_SET(cpu, &one);
+      break;
+    }
+  ASSERT_EQ(sched_setaffinity(0, sizeof one, &one), 0);
+  const unsigned bound_to_one = crushband::fem::set_threads(0);
+  ASSERT_EQ(sched_setaffinity(0, sizeof all, &all), 0);
+  EXPECT_EQ(bound_to_one, 1u);
+  EXPECT_EQ(crushband::fem::set_threads(3), 3u);  // asked for: as many as asked
+  EXPECT_EQ(crushband::fem::set_threads(0), unsigned(CPU_COUNT(&all)));
 }

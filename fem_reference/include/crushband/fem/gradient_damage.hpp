@@ -174,9 +174,10 @@ LoadPathResult follow_load_path(GradientDamageSolver& solver, const scene::Scene
                                 const std::function<bool(const NewtonReport&, double, double)>& on_step,
                                 bool verbose = false);
 
-// Threads for assembly (deal.II's WorkStream) of each process; 0: all cores, shared among the
-// run's processes on this node.
-void set_threads(int threads);
+// Threads for assembly (deal.II's WorkStream) of each process; 0: the cores this process may run
+// on (its affinity: mpirun binds each process to one core, or to a socket), at most the node's
+// cores shared among the run's processes on it. Returns the threads set.
+unsigned set_threads(int threads);
 
 struct RunOptions {
   std::filesystem::path out;
