@@ -630,11 +630,11 @@ TEST(Fem, ACorruptedOrForeignCheckpointIsRefused) {
 }
 
 // `--threads 0` takes the cores the process may run on: mpirun binds each process to one core (N ≤
-// 2), and deal.II's own count (the machine's cores) would then start threads that share it.
+// 2), and deal.II's own count (the machine's cores) would then start threads that share it. The
+// binding to one core tells the two apart on any machine of two or more cores (CI's has two).
 TEST(Fem, TheDefaultThreadsAreTheCoresTheProcessIsBoundTo) {
   cpu_set_t all;
   ASSERT_EQ(sched_getaffinity(0, sizeof all, &all), 0);
-  if (CPU_COUNT(&all) < 2) GTEST_SKIP() << "one core: a binding to one changes nothing";
   cpu_set_t one;
   CPU_ZERO(&one);
   for (int cpu = 0; cpu < CPU_SETSIZE; ++cpu)
