@@ -38,7 +38,7 @@ bool RunProgress::output_due(double strain, double interval) {
 
 namespace {
 
-const std::string magic = "crushband FEM checkpoint 4";
+const std::string magic = "crushband FEM checkpoint 5";  // 5: the cells by key (any mesh partition)
 
 std::uint32_t crc32_of(const std::string& bytes) {
   boost::crc_32_type crc;
@@ -55,7 +55,11 @@ std::string verified_archive(const std::filesystem::path& file) {
   std::ifstream in(file, std::ios::binary);
   if (!in) throw scene::InputError(file.string() + ": no checkpoint to resume from");
   std::string header, digest;
-  if (!std::getline(in, header) || header != magic) throw corrupted(file, "not a crushband FEM checkpoint");
+  if (!std::getline(in, header)) throw corrupted(file, "not a crushband FEM checkpoint");
+  if (header != magic && header.rfind(magic.substr(0, magic.rfind(' ') + 1), 0) == 0)
+    throw scene::InputError(file.string() + ": a checkpoint of format '" + header + "', which this build (format '" +
+                            magic + "') does not read; resume it with the build that wrote it, or start afresh");
+  if (header != magic) throw corrupted(file, "not a crushband FEM checkpoint");
   std::uint32_t crc = 0;
   std::size_t length = 0;
   if (!std::getline(in, digest) || std::sscanf(digest.c_str(), "%x %zu", &crc, &length) != 2)

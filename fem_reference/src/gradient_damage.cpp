@@ -3,13 +3,16 @@
 // linear_solver: MUMPS, UMFPACK, or GMRES with BoomerAMG), output. Equation numbers refer to
 // docs/model.md §5.
 //
-// On N MPI processes (mpirun) the work is shared as in deal.II's step-17 and step-18: every
-// process holds the whole mesh, partitioned into N subdomains (partition_by_dofs); a process
-// keeps the quadrature history of its own cells only, assembles them, and owns a block of rows
-// of PETSc's distributed matrix, which MUMPS factorises across the processes.
-// The vectors of the Newton loop (solution, residual, reactions) are whole on every process,
-// summed over the processes after each assembly and gathered after each solve, so every
-// process takes the same branch of the Newton loop and the line search.
+// On N MPI processes (mpirun) the work is shared as in deal.II's step-40: the mesh is a
+// parallel::distributed::Triangulation (p4est), of which a process holds its own cells, one
+// layer of ghost cells around them and a coarse rest; it numbers the dofs of its cells (its
+// locally owned dofs, contiguous), keeps the quadrature history of its cells only, assembles
+// them, and owns the rows of its dofs in PETSc's distributed matrix, which MUMPS factorises
+// across the processes. The vectors of the Newton loop are distributed (deal.II's
+// LinearAlgebra::distributed::Vector) over the owned dofs, with the ghost values of the dofs
+// of the process's cells (its locally relevant dofs) where the cells read them. Every scalar
+// the Newton loop branches on (norms, the line search's merit, the path constraint) is summed
+// over the processes with the same bits on all, so they all take the same branch.
 #include "crushband/fem/gradient_damage.hpp"
 
 #include <deal.II/base/mpi.h>
@@ -17,6 +20,7 @@
 #include <deal.II/base/quadrature_point_data.h>
 #include <deal.II/base/quadrature_lib.h>
 #include <deal.II/base/timer.h>
+#include <deal.II/distributed/tria.h>
 #include <deal.II/base/work_stream.h>
 #include <deal.II/dofs/dof_handler.h>
 #include <deal.II/dofs/dof_renumbering.h>
@@ -31,18 +35,24 @@
 #include <deal.II/grid/grid_tools.h>
 #include <deal.II/grid/tria.h>
 #include <deal.II/lac/affine_constraints.h>
+// The library instantiates distribute_local_to_global for its own pairs of matrix and vector;
+// ours (a process's SparseMatrix, a distributed vector) is instantiated here.
+#include <deal.II/lac/affine_constraints.templates.h>
 #include <deal.II/lac/dynamic_sparsity_pattern.h>
-#include <deal.II/lac/precondition.h>
-#include <deal.II/lac/solver_cg.h>
+#include <deal.II/lac/la_parallel_vector.h>
+#include <deal.II/lac/petsc_precondition.h>
+#include <deal.II/lac/petsc_solver.h>
+#include <deal.II/lac/petsc_sparse_matrix.h>
+#include <deal.II/lac/petsc_vector.h>
 #include <deal.II/lac/solver_control.h>
 #include <deal.II/lac/sparse_matrix.h>
-#include <deal.II/lac/vector.h>
+#include <deal.II/lac/sparsity_tools.h>
 #include <deal.II/numerics/data_out.h>
-#include <deal.II/numerics/matrix_tools.h>
 #include <deal.II/numerics/vector_tools.h>
 
 #include <boost/archive/binary_iarchive.hpp>
 #include <boost/archive/binary_oarchive.hpp>
+#include <boost/serialization/array.hpp>
 #include <boost/serialization/array_wrapper.hpp>
 #include <boost/serialization/utility.hpp>
 #include <boost/serialization/vector.hpp>
@@ -50,6 +60,8 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <map>
+#include <optional>
 #include <sched.h>
 #include <set>
 #include <sstream>
@@ -83,6 +95,11 @@ namespace {
 
 constexpr types::boundary_id free_surface = 0, bottom = 1, top = 2;
 
+// Distributed over the processes' owned dofs, with ghost values of their cells' other dofs.
+using DistributedVector = LinearAlgebra::distributed::Vector<double>;
+// A cell whatever the partition (deal.II's CellId in binary: coarse cell, level, children).
+using CellKey = std::array<unsigned, 4>;
+
 const scene::FemSettings& fem_settings(const scene::Scene& s) {
   if (!s.fem) throw scene::InputError(s.file.string() + ": the FEM solver needs a [fem] section");
   return *s.fem;
@@ -114,7 +131,7 @@ struct PointHistory {
 
 }  // namespace
 
-struct GradientDamageSolver::Impl {
+struct GradientDamageSolver::Impl : private RuntimeStarted {
   // What a point, a cell and a Newton iterate carry between the phases; first the material update
   // at one point with the derivatives the coupled tangent needs.
   struct PointResult {
@@ -168,11 +185,12 @@ struct GradientDamageSolver::Impl {
     FullMatrix<double> matrix;
     Vector<double> rhs, reaction, dissipation_gradient;
     std::vector<types::global_dof_index> indices;
+    std::vector<double> w;  // the top platen's indicator at the cell's dofs
     bool failed = false;
     material::UpdateStatus status = material::UpdateStatus::ok;
     Point<2> where;
     double material_seconds = 0.0;  // of the cell's point updates
-    explicit PerTaskData(unsigned n) : matrix(n, n), rhs(n), reaction(n), dissipation_gradient(n), indices(n) {}
+    explicit PerTaskData(unsigned n) : matrix(n, n), rhs(n), reaction(n), dissipation_gradient(n), indices(n), w(n) {}
   };
 
   // The Newton residual of an iterate and its convergence, shared by the Newton loops: ‖R_u‖ and
@@ -192,32 +210,46 @@ struct GradientDamageSolver::Impl {
 
   Impl(const scene::Scene& s, Customisation c);  // reads the scene, then makes the mesh and the system
 
+  // What the Newton loop needs of a dof this process owns (owned_dof, by its place in owned_dofs).
+  struct OwnedDof {
+    bool nonlocal = false, uy = false;        // ε̄, or u_y
+    bool top_y = false, bottom_y = false;     // u_y on a platen, for the reactions
+    bool constrained = false;                 // by the increment's constraints
+    bool platen = false;                      // constrained by a platen, not by a hanging node
+    double support_y = 0.0;                   // y of its support point, for the predictor
+  };
+
   // Setup (step-44's make_grid, system_setup, setup_qph)
-  void make_mesh();                    // the block minus the notches, refined at the neck; boundary ids
+  void make_mesh();                    // the block minus the notches, boundary ids, refined at the neck
   void setup_system();                 // the five parts below, in this order
-  void setup_dofs_and_constraints();   // dofs (Cuthill–McKee), hanging nodes, the platens' increment constraints
-  void partition_by_dofs();            // the processes' matrix rows and cells
-  void setup_matrices();               // sparsity patterns, tangents and the solver's vectors
+  void setup_dofs_and_constraints();   // owned and relevant dofs, hanging nodes, the platens' increment constraints
+  void setup_matrices();               // sparsity patterns, the tangent and the solver's vectors
   void setup_projection();             // the Q1 dofs and mass matrix of the L2 projection for output
-  void setup_dof_maps();               // which dofs are ε̄, u_y, on a platen; the neck gauge; u and ε̄ shapes
+  void setup_dof_maps();               // what each owned dof is; the neck gauge; u and ε̄ shapes
   void setup_quadrature_history();     // σ0, p_c0, the E scale and JxW at every point
-  types::global_dof_index pinned_x_dof() const;         // u_x pinned against rigid translation
-  types::global_dof_index uy_dof_near(double y) const;  // u_y of the vertex nearest (0, y)
+  // The dof of `component` at the vertex nearest `target` (of the bottom face only, if asked),
+  // the same on every process: ties go to the smaller x, then y.
+  types::global_dof_index nearest_vertex_dof(const Point<2>& target, unsigned component, bool bottom_only) const;
   template <class F>
   void for_each_point(F&& f) const;    // every PointHistory of this process, in active-cell/q order
   bool owned(const typename Triangulation<2>::active_cell_iterator& cell) const;  // by this process
+  const OwnedDof& dof_info(types::global_dof_index i) const { return owned_dof[i - owned_dofs.nth_index_in_set(0)]; }
 
   // Reductions over the processes (identity on one): the sum arrives with the same bits on every
   // process (summed on the first, then broadcast; MPI's Allreduce does not promise that).
   void sum_over_ranks(double* values, std::size_t n) const;
-  void sum_over_ranks(Vector<double>& v) const { sum_over_ranks(v.begin(), v.size()); }
   double max_over_ranks(double value) const;
+  double dot(const DistributedVector& a, const DistributedVector& b) const;  // a·b, summed so
+  double gauge(const DistributedVector& v) const;  // v(neck_below) − v(neck_above) on every process
   // Whether `failure` (a diagnostic, empty when none) is set on any process; if so, the first
   // failing process's on all.
   bool failed_on_any_rank(std::string& failure) const;
-  // A cell's average over its points (cell_average) on every process, from the one that owns it.
-  double cell_value(const typename Triangulation<2>::active_cell_iterator& cell,
-                    const std::function<double(const material::State&)>& f) const;
+  // The value of the first process that has one, on all; nullopt when none has.
+  std::optional<double> from_first_holder(const std::optional<double>& value) const;
+  // The average over its points (cell_average) of the cell around (x, y), on every process.
+  double cell_value_at(double x, double y, const std::function<double(const material::State&)>& f) const;
+  // constraints.distribute(v) and the ghost values of v updated: collective.
+  static void distribute(const AffineConstraints<double>& constraints, DistributedVector& v);
 
   // Material at a quadrature point
   material::Parameters parameters_at(const PointHistory& point) const;  // the parameters, E scaled
@@ -239,14 +271,15 @@ struct GradientDamageSolver::Impl {
   void add_nonlocal_rows(const PointTerms& t, const ScratchData& s, unsigned q, double JxW,
                          PerTaskData& c) const;           // −R_ε̄, K_ēu, K_ēē
   void copy_local_to_global(const PerTaskData& c, bool& failed, std::string& failure);  // both systems
+  void add_platen_derivatives(const PerTaskData& c);  // K_full·w and K_fullᵀ·w (path controls)
 
   // Newton under displacement control (step-44's solve_nonlinear_timestep)
   NewtonReport newton(double uy);             // one load (or time) step to the platen at uy
   void apply_platen_displacement(double uy);  // the predictor and the platens' values
-  bool line_search(const Vector<double>& step, Convergence& c, NewtonReport& report);  // backtracking
+  bool line_search(const DistributedVector& step, Convergence& c, NewtonReport& report);  // backtracking
   Convergence residual_norms() const;         // ‖R_u‖, ‖R_ε̄‖ of the free dofs
   bool factorise(NewtonReport& report);       // of the tangent, by [fem] linear_solver
-  bool solve_increment(Vector<double>& x, NewtonReport& report);  // K⁻¹x, constrained dofs set
+  bool solve_increment(DistributedVector& x, NewtonReport& report);  // K⁻¹x, constrained dofs set
 
   // Path controls: the platen displacement an unknown, one scalar constraint
   NewtonReport newton_constrained(bool dissipation, double target);  // dissipation or neck control
@@ -258,17 +291,30 @@ struct GradientDamageSolver::Impl {
   void commit();                                         // the iterate becomes the committed state
   void commit_step();                                    // the step's energies; v and a (dynamics)
   void reject();                                         // back to the committed state
-  std::vector<material::State> committed_states() const;  // in active-cell/q order (checkpoint)
-  void restore_states(const std::vector<material::State>& states);  // committed and iterate
+  // The checkpoint's cells, from every process (the whole mesh on the first, empty elsewhere):
+  // each cell's key, the values at its dofs of the committed solution, reactions, v and a, and
+  // the committed states of its points, in the order of the keys.
+  struct CheckpointCells {
+    std::vector<CellKey> keys;
+    std::vector<double> dof_values;       // 4 × dofs per cell, per cell
+    std::vector<material::State> states;  // points per cell, per cell
+    template <class Archive>
+    void serialize(Archive& archive, const unsigned /*version*/) { archive & keys & dof_values & states; }
+  };
+  CheckpointCells checkpoint_cells() const;
+  void restore_cells(const CheckpointCells& cells);  // this process's cells, committed and iterate
 
   // Output (step-44's output_results) and sampling
-  Vector<double> project(const std::function<double(const material::State&)>& f) const;  // L2 to Q1
+  // L2 projection to Q1, with ghost values on this process's nodes.
+  PETScWrappers::MPI::Vector project(const std::function<double(const material::State&)>& f) const;
   static const std::vector<std::pair<std::string, std::function<double(const material::State&)>>>&
   output_fields();  // the projected fields' names and values
   double kinetic_energy() const;  // ½ vᵀMv = ½ ∫ρ|v|², summed over the processes
   double cell_average(const typename Triangulation<2>::active_cell_iterator& cell,
                       const std::function<double(const material::State&)>& f) const;  // over its points
-  typename Triangulation<2>::active_cell_iterator cell_around(double x, double y) const;  // holding (x, y)
+  // The cell holding (x, y) and the point in its reference cell, if this process owns that cell.
+  using CellPoint = std::pair<typename Triangulation<2>::active_cell_iterator, Point<2>>;
+  std::optional<CellPoint> owned_cell_around(double x, double y) const;
 
   // The data, grouped by what they serve.
 
@@ -310,7 +356,7 @@ struct GradientDamageSolver::Impl {
   double l2 = 0.0;
   Customisation custom;
 
-  Triangulation<2> triangulation;
+  parallel::distributed::Triangulation<2> triangulation{communicator};
   FESystem<2> fe;
   DoFHandler<2> dof_handler;
   QGauss<2> quadrature;
@@ -318,32 +364,31 @@ struct GradientDamageSolver::Impl {
   const FEValuesExtractors::Vector displacement{0};
   const FEValuesExtractors::Scalar nonlocal{2};
 
-  AffineConstraints<double> hanging, increment_constraints;
+  // The dofs this process owns (its rows of the matrix and of the vectors) and those of its cells.
+  IndexSet owned_dofs, relevant_dofs;
+  std::vector<OwnedDof> owned_dof;
+  AffineConstraints<double> hanging, increment_constraints;  // on the relevant dofs
+  // This process's cells' tangent (global numbering, their rows only), summed into the
+  // factorisation's matrix, by [fem] linear_solver, what depends on the pattern alone kept for
+  // the run.
   SparsityPattern sparsity;
   SparseMatrix<double> tangent;
-  // The factorisation of the processes' `tangent`s (each of its own cells' pattern), by [fem]
-  // linear_solver, what depends on the pattern alone kept for the run; the matrix rows of
-  // owned_dofs are this process's.
-  IndexSet owned_dofs;
   std::unique_ptr<TangentFactorisation> factorisation;
-  // The tangent without constraints (this process's cells), for the derivatives of the platen
-  // reaction that the path controls need, and the indicator of the top platen's u_y dofs.
-  SparsityPattern full_sparsity;
-  SparseMatrix<double> full_tangent;
-  Vector<double> top_indicator;
+  // The indicator w of the top platen's u_y dofs, and the unconstrained tangent's K_full·w
+  // (∂R/∂λ) and K_fullᵀ·w (∂F/∂a), assembled for the path controls.
+  DistributedVector top_indicator, platen_column, platen_row;
   // The neck gauge: u_y dofs above and below the notches (over 80 % of the height without them).
   types::global_dof_index neck_above = 0, neck_below = 0;
-  Vector<double> solution, committed_solution, residual, full_residual, committed_full_residual;
-  Vector<double> dissipation_gradient;  // ∂(σ_c V − Ψ)/∂a, for the dissipation control
-  std::vector<bool> is_nonlocal_dof, is_uy_dof, top_y_dof, bottom_y_dof;
+  DistributedVector solution, committed_solution, residual, full_residual, committed_full_residual;
+  DistributedVector dissipation_gradient;  // ∂(σ_c V − Ψ)/∂a, for the dissipation control
+  DistributedVector increment;             // of a Newton iteration
 
   // Continuous Q1 field for the L2 projection of quadrature-point data to nodes (output).
   FE_Q<2> projection_fe{1};
   DoFHandler<2> projection_dofs;
+  IndexSet projection_owned, projection_relevant;
   AffineConstraints<double> projection_constraints;
-  SparsityPattern projection_sparsity;
-  SparseMatrix<double> projection_mass;
-  std::vector<double> support_y;  // y of each dof's support point
+  PETScWrappers::MPI::SparseMatrix projection_mass;
 
   // Quadrature-point history (step-44): a PointHistory at every point of every active cell, and
   // each cell's points taken from the storage once, by active_cell_index: get_data() allocates a
@@ -358,15 +403,14 @@ struct GradientDamageSolver::Impl {
   // run's values), the committed v_n and a_n, the iterate's a_n+1 and inertia.
   double density = 0.0, platen_velocity = 0.0;
   double step_time = 0.0, dynamic_time = 0.0;  // Δt of the step, Σ Δt committed [s]
-  Vector<double> velocity, acceleration, iterate_acceleration, inertia_field;
-  std::vector<bool> is_platen_dof;  // displacement dofs the platens prescribe
+  DistributedVector velocity, acceleration, iterate_acceleration, inertia_field;
   std::vector<unsigned> u_shapes, nonlocal_shapes;  // the cell's shape functions of u and of ε̄
   // Work and dissipation summed over the committed steps [J/m] (energy.hpp, docs/model.md §3).
   struct EnergySums {
     double external = 0.0, plastic = 0.0, damage = 0.0, confinement = 0.0;
   } energy;
-  Vector<double> line_start;  // the iterate a line search starts from
-  std::array<Vector<double>, 4> bordered;  // the bordered Newton's k, h, x1, x2
+  DistributedVector line_start;  // the iterate a line search starts from
+  std::array<DistributedVector, 2> bordered;  // the bordered Newton's x1, x2
 };
 GradientDamageSolver::Impl::Impl(const scene::Scene& s, Customisation c)
     : scene(s),
@@ -395,7 +439,6 @@ GradientDamageSolver::Impl::Impl(const scene::Scene& s, Customisation c)
   density = parameters.rho0 * (s.sph ? s.sph->density_scale : 1.0);
   platen_velocity = s.loading.platen_speed * (s.sph ? s.sph->speed_scale : 1.0);
   TimerOutput::Scope phase(timer, "setup");
-  if (settings.linear_solver != scene::LinearSolver::umfpack) start_parallel_runtime();
   rank = Utilities::MPI::this_mpi_process(communicator);
   n_ranks = Utilities::MPI::n_mpi_processes(communicator);
   if (n_ranks > 1 && settings.linear_solver == scene::LinearSolver::umfpack)
@@ -406,6 +449,9 @@ GradientDamageSolver::Impl::Impl(const scene::Scene& s, Customisation c)
 }
 
 
+// The coarse mesh (the block less the cells in the notches) with its boundary ids, which its
+// refinements inherit, then refined to the neck's element size. Every process flags its own
+// cells by the same rule, so the mesh is that of one process whatever their number.
 void GradientDamageSolver::Impl::make_mesh() {
   const scene::Geometry& g = scene.geometry;
   const unsigned nx = std::max(1u, unsigned(std::lround(g.width / settings.element_size)));
@@ -416,29 +462,30 @@ void GradientDamageSolver::Impl::make_mesh() {
   std::set<Triangulation<2>::active_cell_iterator> notch;
   for (const auto& cell : block.active_cell_iterators())
     if (in_notch(g, cell->center())) notch.insert(cell);
-  if (notch.empty()) triangulation.copy_triangulation(block);
-  else GridGenerator::create_triangulation_with_removed_cells(block, notch, triangulation);
+  Triangulation<2> coarse;
+  if (notch.empty()) coarse.copy_triangulation(block);
+  else GridGenerator::create_triangulation_with_removed_cells(block, notch, coarse);
+  for (const auto& face : coarse.active_face_iterators())
+    if (face->at_boundary()) {
+      const double y = face->center()[1];
+      face->set_boundary_id(std::abs(y) < 1e-9 * g.height                ? bottom
+                            : std::abs(y - g.height) < 1e-9 * g.height ? top
+                                                                         : free_surface);
+    }
+  triangulation.copy_triangulation(coarse);
   if (settings.neck_element_size && g.notch)
     while (true) {
       bool refined = false;
       for (const auto& cell : triangulation.active_cell_iterators())
-        if (std::abs(cell->center()[1] - 0.5 * g.height) < g.notch->height &&
+        if (cell->is_locally_owned() && std::abs(cell->center()[1] - 0.5 * g.height) < g.notch->height &&
             cell->extent_in_direction(0) > *settings.neck_element_size * (1 + 1e-9)) {
           cell->set_refine_flag();
           refined = true;
         }
-      if (!refined) break;
+      if (!Utilities::MPI::logical_or(refined, communicator)) break;
       triangulation.execute_coarsening_and_refinement();
     }
   if (custom.mesh_distortion > 0.0) GridTools::distort_random(custom.mesh_distortion, triangulation, true, 7);
-  for (const auto& cell : triangulation.active_cell_iterators())
-    for (const auto& face : cell->face_iterators())
-      if (face->at_boundary()) {
-        const double y = face->center()[1];
-        face->set_boundary_id(std::abs(y) < 1e-9 * g.height                ? bottom
-                              : std::abs(y - g.height) < 1e-9 * g.height ? top
-                                                                           : free_surface);
-      }
 }
 
 void GradientDamageSolver::Impl::setup_system() {
@@ -452,15 +499,17 @@ void GradientDamageSolver::Impl::setup_system() {
 void GradientDamageSolver::Impl::setup_dofs_and_constraints() {
   dof_handler.reinit(triangulation);
   dof_handler.distribute_dofs(fe);
-  DoFRenumbering::Cuthill_McKee(dof_handler);
-  partition_by_dofs();
+  owned_dofs = dof_handler.locally_owned_dofs();
+  DoFTools::extract_locally_relevant_dofs(dof_handler, relevant_dofs);
   hanging.clear();
+  hanging.reinit(relevant_dofs);
   DoFTools::make_hanging_node_constraints(dof_handler, hanging);
   hanging.close();
 
   // Platen constraints on the increment: bottom fixed, top displaced; frictionless platens
   // constrain only u_y, with u_x pinned at one bottom vertex against rigid translation.
   increment_constraints.clear();
+  increment_constraints.reinit(relevant_dofs);
   increment_constraints.merge(hanging);
   const bool bonded = scene.loading.contact == scene::PlatenContact::bonded;
   const ComponentMask all = fe.component_mask(displacement);
@@ -469,118 +518,107 @@ void GradientDamageSolver::Impl::setup_dofs_and_constraints() {
   for (types::boundary_id b : {bottom, top})
     VectorTools::interpolate_boundary_values(dof_handler, b, zero, increment_constraints, bonded ? all : y_only);
   if (!bonded) {
-    const auto x_pin = pinned_x_dof();
-    if (!increment_constraints.is_constrained(x_pin)) increment_constraints.add_line(x_pin);
+    const auto x_pin = nearest_vertex_dof(Point<2>(0.0, 0.0), 0, true);
+    if (relevant_dofs.is_element(x_pin) && !increment_constraints.is_constrained(x_pin))
+      increment_constraints.add_line(x_pin);
   }
   increment_constraints.close();
 }
 
-// PETSc's rows by process: equal blocks of the Cuthill–McKee numbering, which stays that of one
-// process whatever their number, so that a checkpoint resumes on any number. A cell belongs to
-// the process that owns its lowest dof: as the numbering sweeps the mesh in fronts, a process's
-// cells are a band of the mesh whose rows are mostly its own.
-void GradientDamageSolver::Impl::partition_by_dofs() {
-  const std::size_t n = dof_handler.n_dofs();
-  const auto first_row = [&](unsigned r) { return types::global_dof_index(n * r / n_ranks); };
-  owned_dofs = IndexSet(n);
-  owned_dofs.add_range(first_row(rank), first_row(rank + 1));
-  if (n_ranks == 1) return;
-  std::vector<types::global_dof_index> indices(fe.n_dofs_per_cell());
-  for (const auto& cell : dof_handler.active_cell_iterators()) {
-    cell->get_dof_indices(indices);
-    const auto lowest = *std::min_element(indices.begin(), indices.end());
-    unsigned owner = 0;
-    while (owner + 1 < n_ranks && lowest >= first_row(owner + 1)) ++owner;
-    cell->set_subdomain_id(owner);
-  }
-}
-
-// The tangents a process assembles have the pattern of its own cells, so that its memory and its
+// The tangent a process assembles has the pattern of its own cells, so that its memory and its
 // copy into the linear solver are its share of the mesh's; the solver's rows are preallocated
-// with the columns of all cells, since other processes' cells add to them.
+// with the columns of all cells, since other processes' cells add to them (step-40).
 void GradientDamageSolver::Impl::setup_matrices() {
   const types::global_dof_index n = dof_handler.n_dofs();
-  const types::subdomain_id own_cells = n_ranks == 1 ? numbers::invalid_subdomain_id : types::subdomain_id(rank);
-  DynamicSparsityPattern dsp(n);
-  DoFTools::make_sparsity_pattern(dof_handler, dsp, increment_constraints, false, own_cells);
+  DynamicSparsityPattern dsp(n, n, relevant_dofs);
+  DoFTools::make_sparsity_pattern(dof_handler, dsp, increment_constraints, false);
   sparsity.copy_from(dsp);
   tangent.reinit(sparsity);
-  if (path_controlled) {
-    DynamicSparsityPattern full_dsp(n);
-    DoFTools::make_sparsity_pattern(dof_handler, full_dsp, AffineConstraints<double>(), true, own_cells);
-    full_sparsity.copy_from(full_dsp);
-    full_tangent.reinit(full_sparsity);
-  }
-  DynamicSparsityPattern rows(n, n, owned_dofs);
-  DoFTools::make_sparsity_pattern(dof_handler, rows, increment_constraints, false);
-  factorisation = make_tangent_factorisation(settings, rows, communicator);
+  SparsityTools::distribute_sparsity_pattern(dsp, owned_dofs, communicator, relevant_dofs);
+  factorisation = make_tangent_factorisation(settings, owned_dofs, dsp, communicator);
   for (auto* v : {&solution, &committed_solution, &residual, &full_residual, &committed_full_residual,
-                  &dissipation_gradient, &velocity, &acceleration, &iterate_acceleration, &inertia_field, &line_start})
-    v->reinit(dof_handler.n_dofs());
-  for (auto& v : bordered) v.reinit(dof_handler.n_dofs());
+                  &dissipation_gradient, &increment, &velocity, &acceleration, &iterate_acceleration, &inertia_field,
+                  &line_start, &top_indicator, &platen_column, &platen_row, &bordered[0], &bordered[1]})
+    v->reinit(owned_dofs, relevant_dofs, communicator);
 }
 
 void GradientDamageSolver::Impl::setup_projection() {
   projection_dofs.reinit(triangulation);
   projection_dofs.distribute_dofs(projection_fe);
+  projection_owned = projection_dofs.locally_owned_dofs();
+  DoFTools::extract_locally_relevant_dofs(projection_dofs, projection_relevant);
   projection_constraints.clear();
+  projection_constraints.reinit(projection_relevant);
   DoFTools::make_hanging_node_constraints(projection_dofs, projection_constraints);
   projection_constraints.close();
-  DynamicSparsityPattern p(projection_dofs.n_dofs());
+  DynamicSparsityPattern p(projection_relevant);
   DoFTools::make_sparsity_pattern(projection_dofs, p, projection_constraints, false);
-  projection_sparsity.copy_from(p);
-  projection_mass.reinit(projection_sparsity);
-  MatrixCreator::create_mass_matrix(projection_dofs, quadrature, projection_mass,
-                                    static_cast<const Function<2>*>(nullptr), projection_constraints);
+  SparsityTools::distribute_sparsity_pattern(p, projection_owned, communicator, projection_relevant);
+  projection_mass.reinit(projection_owned, projection_owned, p, communicator);
+  // M = ∫ φ_i φ_j over this process's cells.
+  FEValues<2> values(projection_fe, quadrature, update_values | update_JxW_values);
+  FullMatrix<double> local(projection_fe.n_dofs_per_cell(), projection_fe.n_dofs_per_cell());
+  std::vector<types::global_dof_index> dofs(projection_fe.n_dofs_per_cell());
+  for (const auto& cell : projection_dofs.active_cell_iterators()) {
+    if (!cell->is_locally_owned()) continue;
+    values.reinit(cell);
+    local = 0.0;
+    for (unsigned q = 0; q < quadrature.size(); ++q)
+      for (unsigned i = 0; i < dofs.size(); ++i)
+        for (unsigned j = 0; j < dofs.size(); ++j)
+          local(i, j) += values.shape_value(i, q) * values.shape_value(j, q) * values.JxW(q);
+    cell->get_dof_indices(dofs);
+    projection_constraints.distribute_local_to_global(local, dofs, projection_mass);
+  }
+  projection_mass.compress(VectorOperation::add);
 }
 
-// Which dofs are ε̄, which are u_y (with the y of their support points, for the predictor) and
-// which are u_y on each platen (for the reactions); the neck gauge; the cell's u and ε̄ shapes.
+// What each owned dof is (ε̄ or u_y, on a platen, constrained, the y of its support point); the
+// neck gauge; the cell's u and ε̄ shapes. A process's owned dofs are all on its own cells or their
+// ghost neighbours, which it visits.
 void GradientDamageSolver::Impl::setup_dof_maps() {
-  const types::global_dof_index n = dof_handler.n_dofs();
-  is_nonlocal_dof.assign(n, false);
-  is_uy_dof.assign(n, false);
-  std::vector<Point<2>> points(n);
+  owned_dof.assign(owned_dofs.n_elements(), OwnedDof{});
+  std::map<types::global_dof_index, Point<2>> points;
   DoFTools::map_dofs_to_support_points(MappingQ1<2>(), dof_handler, points);
-  support_y.assign(n, 0.0);
-  for (types::global_dof_index i = 0; i < n; ++i) support_y[i] = points[i][1];
-  top_y_dof.assign(n, false);
-  bottom_y_dof.assign(n, false);
   std::vector<types::global_dof_index> indices(fe.n_dofs_per_cell()), face_dofs(fe.n_dofs_per_face());
   for (const auto& cell : dof_handler.active_cell_iterators()) {
+    if (cell->is_artificial()) continue;
     cell->get_dof_indices(indices);
-    for (unsigned i = 0; i < fe.n_dofs_per_cell(); ++i) {
-      const unsigned component = fe.system_to_component_index(i).first;
-      is_nonlocal_dof[indices[i]] = component == 2;
-      is_uy_dof[indices[i]] = component == 1;
-    }
+    for (unsigned i = 0; i < fe.n_dofs_per_cell(); ++i)
+      if (owned_dofs.is_element(indices[i])) {
+        const unsigned component = fe.system_to_component_index(i).first;
+        OwnedDof& d = owned_dof[owned_dofs.index_within_set(indices[i])];
+        d.nonlocal = component == 2;
+        d.uy = component == 1;
+      }
     for (const auto& face : cell->face_iterators())
       if (face->at_boundary() && (face->boundary_id() == top || face->boundary_id() == bottom)) {
         face->get_dof_indices(face_dofs);
         for (unsigned i = 0; i < fe.n_dofs_per_face(); ++i)
-          if (fe.face_system_to_component_index(i).first == 1)
-            (face->boundary_id() == top ? top_y_dof : bottom_y_dof)[face_dofs[i]] = true;
+          if (fe.face_system_to_component_index(i).first == 1 && owned_dofs.is_element(face_dofs[i]))
+            (face->boundary_id() == top ? owned_dof[owned_dofs.index_within_set(face_dofs[i])].top_y
+                                        : owned_dof[owned_dofs.index_within_set(face_dofs[i])].bottom_y) = true;
       }
   }
+  for (const auto i : owned_dofs) {
+    OwnedDof& d = owned_dof[owned_dofs.index_within_set(i)];
+    d.support_y = points.at(i)[1];
+    d.constrained = increment_constraints.is_constrained(i);
+    d.platen = d.constrained && !hanging.is_constrained(i);
+    top_indicator(i) = d.top_y ? 1.0 : 0.0;
+  }
+  top_indicator.update_ghost_values();
   const double gauge = scene.geometry.notch ? scene.geometry.notch->height : 0.4 * scene.geometry.height;
-  neck_above = uy_dof_near(0.5 * scene.geometry.height + gauge);
-  neck_below = uy_dof_near(0.5 * scene.geometry.height - gauge);
-  top_indicator.reinit(n);
-  for (types::global_dof_index i = 0; i < n; ++i) top_indicator(i) = top_y_dof[i] ? 1.0 : 0.0;
-  is_platen_dof.assign(n, false);
-  for (types::global_dof_index i = 0; i < n; ++i)
-    is_platen_dof[i] = increment_constraints.is_constrained(i) && !hanging.is_constrained(i);
+  neck_above = nearest_vertex_dof(Point<2>(0.0, 0.5 * scene.geometry.height + gauge), 1, false);
+  neck_below = nearest_vertex_dof(Point<2>(0.0, 0.5 * scene.geometry.height - gauge), 1, false);
   for (unsigned i = 0; i < fe.n_dofs_per_cell(); ++i)
     (fe.system_to_component_index(i).first < 2 ? u_shapes : nonlocal_shapes).push_back(i);
 }
 
-// σ0 = σ_c·1 at every point, p_c0 from the scene's field: one value per point, seeded, in
-// active-cell order and q order within a cell (keep it: heterogeneous scenes depend on it).
-// Only the cells of this process hold a history; every process draws the whole field, so that
-// a point's value does not depend on the partition.
+// σ0 = σ_c·1 at every point, p_c0 from the scene's field, drawn for each point from the seed and
+// the point alone (its cell's key and q), so that it does not depend on the partition or on the
+// order the cells are visited in. Only the cells of this process hold a history.
 void GradientDamageSolver::Impl::setup_quadrature_history() {
-  const std::vector<double> pc0 =
-      scene::preconsolidation_field(scene, triangulation.n_active_cells() * quadrature.size());
   cell_history.assign(triangulation.n_active_cells(), {});
   FEValues<2> values(fe, quadrature, update_quadrature_points | update_JxW_values);
   for (const auto& cell : dof_handler.active_cell_iterators()) {
@@ -588,10 +626,11 @@ void GradientDamageSolver::Impl::setup_quadrature_history() {
     quadrature_history.initialize(cell, quadrature.size());
     values.reinit(cell);
     auto& points = cell_history[cell->active_cell_index()] = quadrature_history.get_data(cell);
+    const CellKey key = cell->id().template to_binary<2>();
     for (unsigned q = 0; q < quadrature.size(); ++q) {
       PointHistory& point = *points[q];
       point.weight = values.JxW(q);
-      const double pc = pc0[cell->active_cell_index() * quadrature.size() + q];
+      const double pc = scene::preconsolidation_at(scene, {key[0], key[1], key[2], key[3], q});
       point.committed = point.iterate = material::initial_state(parameters, scene.loading.confining, pc);
       if (custom.stiffness_scale) {
         const Point<2>& x = values.quadrature_point(q);
@@ -601,30 +640,22 @@ void GradientDamageSolver::Impl::setup_quadrature_history() {
   }
 }
 
-// u_x of the bottom vertex nearest x = 0 (vertex dofs of the system: u_x, u_y, then ε̄).
-types::global_dof_index GradientDamageSolver::Impl::pinned_x_dof() const {
-  double best = INFINITY;
-  types::global_dof_index pin = 0;
+types::global_dof_index GradientDamageSolver::Impl::nearest_vertex_dof(const Point<2>& target, unsigned component,
+                                                                       bool bottom_only) const {
+  // (distance, x, y, dof) of this process's nearest vertex, then the least over the processes.
+  std::array<double, 4> best{INFINITY, INFINITY, INFINITY, 0.0};
   for (const auto& cell : dof_handler.active_cell_iterators())
-    for (unsigned v = 0; v < cell->n_vertices(); ++v)
-      if (std::abs(cell->vertex(v)[1]) < 1e-9 * scene.geometry.height && std::abs(cell->vertex(v)[0]) < best) {
-        best = std::abs(cell->vertex(v)[0]);
-        pin = cell->vertex_dof_index(v, 0);
+    if (!cell->is_artificial())
+      for (unsigned v = 0; v < cell->n_vertices(); ++v) {
+        const Point<2> p = cell->vertex(v);
+        if (bottom_only && std::abs(p[1]) >= 1e-9 * scene.geometry.height) continue;
+        const std::array<double, 4> candidate{p.distance(target), p[0], p[1], double(cell->vertex_dof_index(v, component))};
+        if (std::lexicographical_compare(candidate.begin(), candidate.begin() + 3, best.begin(), best.begin() + 3))
+          best = candidate;
       }
-  return pin;
-}
-
-// u_y of the vertex nearest (0, y): the ends of the neck gauge.
-types::global_dof_index GradientDamageSolver::Impl::uy_dof_near(double y) const {
-  double best = INFINITY;
-  types::global_dof_index dof = 0;
-  for (const auto& cell : dof_handler.active_cell_iterators())
-    for (unsigned v = 0; v < cell->n_vertices(); ++v)
-      if (const double d = cell->vertex(v).distance(Point<2>(0.0, y)); d < best) {
-        best = d;
-        dof = cell->vertex_dof_index(v, 1);
-      }
-  return dof;
+  for (const auto& other : Utilities::MPI::all_gather(communicator, best))
+    if (std::lexicographical_compare(other.begin(), other.begin() + 3, best.begin(), best.begin() + 3)) best = other;
+  return types::global_dof_index(best[3]);
 }
 
 template <class F>
@@ -634,7 +665,7 @@ void GradientDamageSolver::Impl::for_each_point(F&& f) const {
 }
 
 bool GradientDamageSolver::Impl::owned(const typename Triangulation<2>::active_cell_iterator& cell) const {
-  return n_ranks == 1 || cell->subdomain_id() == rank;
+  return cell->is_locally_owned();
 }
 
 void GradientDamageSolver::Impl::sum_over_ranks(double* values, std::size_t n) const {
@@ -656,11 +687,41 @@ bool GradientDamageSolver::Impl::failed_on_any_rank(std::string& failure) const 
   return true;
 }
 
-double GradientDamageSolver::Impl::cell_value(const typename Triangulation<2>::active_cell_iterator& cell,
-                                              const std::function<double(const material::State&)>& f) const {
-  double value = owned(cell) ? cell_average(cell, f) : 0.0;
-  sum_over_ranks(&value, 1);
-  return value;
+double GradientDamageSolver::Impl::dot(const DistributedVector& a, const DistributedVector& b) const {
+  double sum = 0.0;
+  for (unsigned i = 0; i < a.locally_owned_size(); ++i) sum += a.local_element(i) * b.local_element(i);
+  sum_over_ranks(&sum, 1);
+  return sum;
+}
+
+double GradientDamageSolver::Impl::gauge(const DistributedVector& v) const {
+  const auto mine = [&](types::global_dof_index i) { return owned_dofs.is_element(i) ? v(i) : 0.0; };
+  std::array<double, 2> ends{mine(neck_below), mine(neck_above)};  // each owned by one process
+  sum_over_ranks(ends.data(), ends.size());
+  return ends[0] - ends[1];
+}
+
+std::optional<double> GradientDamageSolver::Impl::from_first_holder(const std::optional<double>& value) const {
+  if (n_ranks == 1) return value;
+  const unsigned holder = Utilities::MPI::min(value ? rank : n_ranks, communicator);
+  if (holder == n_ranks) return std::nullopt;
+  double v = rank == holder ? *value : 0.0;
+  MPI_Bcast(&v, 1, MPI_DOUBLE, int(holder), communicator);
+  return v;
+}
+
+double GradientDamageSolver::Impl::cell_value_at(double x, double y,
+                                                 const std::function<double(const material::State&)>& f) const {
+  const auto cell = owned_cell_around(x, y);
+  const auto value = from_first_holder(cell ? std::optional<double>(cell_average(cell->first, f)) : std::nullopt);
+  if (!value) throw std::invalid_argument("no cell of the mesh holds (" + std::to_string(x) + ", " + std::to_string(y) + ")");
+  return *value;
+}
+
+void GradientDamageSolver::Impl::distribute(const AffineConstraints<double>& constraints, DistributedVector& v) {
+  v.zero_out_ghost_values();
+  constraints.distribute(v);
+  v.update_ghost_values();
 }
 
 material::Parameters GradientDamageSolver::Impl::parameters_at(const PointHistory& point) const {
@@ -746,10 +807,11 @@ GradientDamageSolver::Impl::PointTerms GradientDamageSolver::Impl::point_terms(c
 bool GradientDamageSolver::Impl::assemble(std::string& failure) {
   TimerOutput::Scope phase(timer, "assembly");
   tangent = 0.0;
-  if (path_controlled) full_tangent = 0.0;
   residual = 0.0;
   full_residual = 0.0;
+  if (path_controlled) platen_column = 0.0, platen_row = 0.0;
   if (dissipation_controlled) dissipation_gradient = 0.0;
+  solution.update_ghost_values();  // the cells read the iterate at their ghost dofs too
   if (dynamic) iterate_kinematics();
   bool failed = false;
   using OwnedCell = FilteredIterator<typename DoFHandler<2>::active_cell_iterator>;
@@ -762,15 +824,16 @@ bool GradientDamageSolver::Impl::assemble(std::string& failure) {
   return assembled_on_all_ranks(failed, failure);
 }
 
-// The processes' parts of the residuals summed; a failed material update on any process fails
-// the assembly on all, with the first failing process's diagnostic.
+// The processes' parts of the residuals sent to the dofs' owners and summed there; a failed
+// material update on any process fails the assembly on all, with the first failing process's
+// diagnostic.
 bool GradientDamageSolver::Impl::assembled_on_all_ranks(bool failed, std::string& failure) {
   std::string why = failed ? failure : std::string();
   if (failed_on_any_rank(why)) return failure = why, false;
-  if (n_ranks == 1) return true;
-  sum_over_ranks(residual);
-  sum_over_ranks(full_residual);
-  if (dissipation_controlled) sum_over_ranks(dissipation_gradient);
+  residual.compress(VectorOperation::add);
+  full_residual.compress(VectorOperation::add);
+  if (path_controlled) platen_column.compress(VectorOperation::add), platen_row.compress(VectorOperation::add);
+  if (dissipation_controlled) dissipation_gradient.compress(VectorOperation::add);
   return true;
 }
 
@@ -778,13 +841,17 @@ bool GradientDamageSolver::Impl::assembled_on_all_ranks(bool failed, std::string
 // generalized-α's (1 − α_m)a_n+1 + α_m a_n. The platens move at constant speed: a = 0 there.
 void GradientDamageSolver::Impl::iterate_kinematics() {
   const double b = integrator.beta, dt = step_time;
-  for (types::global_dof_index i = 0; i < solution.size(); ++i) {
-    const bool moving = !is_nonlocal_dof[i] && !is_platen_dof[i];
-    iterate_acceleration(i) =
-        moving ? (solution(i) - committed_solution(i) - dt * velocity(i)) / (b * dt * dt) - (0.5 - b) / b * acceleration(i)
-               : 0.0;
-    inertia_field(i) = (1.0 - integrator.alpha_m) * iterate_acceleration(i) + integrator.alpha_m * acceleration(i);
+  for (unsigned i = 0; i < owned_dof.size(); ++i) {
+    const bool moving = !owned_dof[i].nonlocal && !owned_dof[i].platen;
+    const double a_n = acceleration.local_element(i);
+    const double a = moving ? (solution.local_element(i) - committed_solution.local_element(i) -
+                               dt * velocity.local_element(i)) / (b * dt * dt) - (0.5 - b) / b * a_n
+                            : 0.0;
+    iterate_acceleration.local_element(i) = a;
+    inertia_field.local_element(i) = (1.0 - integrator.alpha_m) * a + integrator.alpha_m * a_n;
   }
+  iterate_acceleration.update_ghost_values();
+  inertia_field.update_ghost_values();
 }
 
 // step-44's assemble_one_cell: the material update at every point (into its `iterate`) and the
@@ -793,6 +860,8 @@ void GradientDamageSolver::Impl::assemble_one_cell(const typename DoFHandler<2>:
                                                    ScratchData& s, PerTaskData& c) {
   s.values.reinit(cell);
   cell->get_dof_indices(c.indices);
+  if (path_controlled)
+    for (unsigned j = 0; j < c.indices.size(); ++j) c.w[j] = top_indicator(c.indices[j]);
   c.matrix = 0.0;
   c.rhs = 0.0;
   c.reaction = 0.0;
@@ -895,7 +964,19 @@ void GradientDamageSolver::Impl::copy_local_to_global(const PerTaskData& c, bool
   for (unsigned i = 0; i < c.indices.size(); ++i) full_residual(c.indices[i]) += c.reaction(i);
   if (dissipation_controlled)
     for (unsigned i = 0; i < c.indices.size(); ++i) dissipation_gradient(c.indices[i]) += c.dissipation_gradient(i);
-  if (path_controlled) full_tangent.add(c.indices, c.matrix);
+  if (path_controlled) add_platen_derivatives(c);
+}
+
+// K_full·w and K_fullᵀ·w of the cell's unconstrained matrix, w the top platen's u_y indicator:
+// only cells on the top face add to them.
+void GradientDamageSolver::Impl::add_platen_derivatives(const PerTaskData& c) {
+  const unsigned n = unsigned(c.indices.size());
+  if (std::all_of(c.w.begin(), c.w.end(), [](double w) { return w == 0.0; })) return;
+  for (unsigned i = 0; i < n; ++i)
+    for (unsigned j = 0; j < n; ++j) {
+      platen_column(c.indices[i]) += c.matrix(i, j) * c.w[j];
+      platen_row(c.indices[j]) += c.w[i] * c.matrix(i, j);
+    }
 }
 
 // Displacement control, quasi-static or one generalized-α time step of Δt = |Δu|/v_platen:
@@ -917,7 +998,7 @@ NewtonReport GradientDamageSolver::Impl::newton(double uy) {
       return report;
     }
     if (!factorise(report)) return report;
-    Vector<double> increment(residual);
+    increment = residual;
     if (!solve_increment(increment, report)) return report;
     if (!line_search(increment, c, report)) return report;
     c.record(report, it);
@@ -938,12 +1019,13 @@ NewtonReport GradientDamageSolver::Impl::newton(double uy) {
 // Then the platen values are set exactly.
 void GradientDamageSolver::Impl::apply_platen_displacement(double uy) {
   TimerOutput::Scope phase(timer, "constraints");
-  const double increment = uy - committed_top_displacement, H = scene.geometry.height, dt = step_time;
-  for (types::global_dof_index i = 0; i < solution.size(); ++i)
-    if (dynamic && !is_nonlocal_dof[i])
-      solution(i) = committed_solution(i) + dt * velocity(i) + 0.5 * dt * dt * acceleration(i);
-    else if (is_uy_dof[i])
-      solution(i) = committed_solution(i) + increment * support_y[i] / H;
+  const double platen_increment = uy - committed_top_displacement, H = scene.geometry.height, dt = step_time;
+  for (unsigned i = 0; i < owned_dof.size(); ++i)
+    if (dynamic && !owned_dof[i].nonlocal)
+      solution.local_element(i) = committed_solution.local_element(i) + dt * velocity.local_element(i) +
+                                  0.5 * dt * dt * acceleration.local_element(i);
+    else if (owned_dof[i].uy)
+      solution.local_element(i) = committed_solution.local_element(i) + platen_increment * owned_dof[i].support_y / H;
   const bool bonded = scene.loading.contact == scene::PlatenContact::bonded;
   std::map<types::global_dof_index, double> values;
   const ComponentMask all = fe.component_mask(displacement);
@@ -952,15 +1034,16 @@ void GradientDamageSolver::Impl::apply_platen_displacement(double uy) {
   VectorTools::interpolate_boundary_values(dof_handler, bottom, zero, values, bonded ? all : y_only);
   Functions::ConstantFunction<2> moved(std::vector<double>{0.0, uy, 0.0});
   VectorTools::interpolate_boundary_values(dof_handler, top, moved, values, bonded ? all : y_only);
-  for (const auto& [dof, value] : values) solution(dof) = value;
-  hanging.distribute(solution);
+  for (const auto& [dof, value] : values)
+    if (owned_dofs.is_element(dof)) solution(dof) = value;
+  distribute(hanging, solution);
 }
 
 // Backtracking on the residual (Armijo's test on the merit ‖R‖ with halving, at most
 // max_line_search_cuts): the full Newton step where it reduces the residual, else the largest
 // fraction 1/2^k that does; a failed material update counts as no reduction. The last fraction
 // is taken even without reduction (Newton may still recover), its iterate assembled.
-bool GradientDamageSolver::Impl::line_search(const Vector<double>& step, Convergence& c, NewtonReport& report) {
+bool GradientDamageSolver::Impl::line_search(const DistributedVector& step, Convergence& c, NewtonReport& report) {
   static constexpr int max_line_search_cuts = 4;
   line_start = solution;
   const double merit = c.merit();
@@ -987,12 +1070,12 @@ bool GradientDamageSolver::Impl::line_search(const Vector<double>& step, Converg
 // ‖R_u‖ and ‖R_ε̄‖ of the assembled residual, against the floors of a step that starts in
 // equilibrium (a force of 1e-12 E·W, a field of 1e-6 κ0·W·H).
 GradientDamageSolver::Impl::Convergence GradientDamageSolver::Impl::residual_norms() const {
+  std::array<double, 2> squares{};  // of R_u, R_ε̄
+  for (unsigned i = 0; i < owned_dof.size(); ++i)
+    if (!owned_dof[i].constrained) squares[owned_dof[i].nonlocal ? 1 : 0] += std::pow(residual.local_element(i), 2);
+  sum_over_ranks(squares.data(), squares.size());
   Convergence c;
-  for (types::global_dof_index i = 0; i < residual.size(); ++i) {
-    if (increment_constraints.is_constrained(i)) continue;
-    (is_nonlocal_dof[i] ? c.nonlocal : c.u) += residual(i) * residual(i);
-  }
-  c.u = std::sqrt(c.u), c.nonlocal = std::sqrt(c.nonlocal);
+  c.u = std::sqrt(squares[0]), c.nonlocal = std::sqrt(squares[1]);
   c.reference_u = 1e-12 * parameters.E * scene.geometry.width;
   c.reference_nonlocal = 1e-6 * parameters.kappa0 * scene.geometry.width * scene.geometry.height;
   return c;
@@ -1015,11 +1098,11 @@ bool GradientDamageSolver::Impl::factorise(NewtonReport& report) {
 
 // x = K⁻¹x with the last factorisation, then the constrained dofs of the increment set; an
 // iterative solve short of its tolerance ends the Newton loop with its diagnostic.
-bool GradientDamageSolver::Impl::solve_increment(Vector<double>& x, NewtonReport& report) {
+bool GradientDamageSolver::Impl::solve_increment(DistributedVector& x, NewtonReport& report) {
   std::string failure;
   try {
     TimerOutput::Scope phase(timer, "solve");
-    factorisation->solve(x);
+    factorisation->solve(make_array_view(x.begin(), x.end()));
   } catch (const std::exception& e) {
     failure = e.what();
   }
@@ -1028,7 +1111,7 @@ bool GradientDamageSolver::Impl::solve_increment(Vector<double>& x, NewtonReport
     return false;
   }
   TimerOutput::Scope phase(timer, "constraints");
-  increment_constraints.distribute(x);
+  distribute(increment_constraints, x);
   return true;
 }
 
@@ -1045,16 +1128,15 @@ NewtonReport GradientDamageSolver::Impl::newton_constrained(bool dissipation, do
   const double lambda0 = committed_top_displacement;
   solution = committed_solution;
   if (!assemble(report.failure)) return report;
-  const double F0 = full_residual * top_indicator;
+  const double F0 = dot(full_residual, top_indicator);
   double lambda = lambda0;
   Convergence reference;
   for (int it = 0; it <= settings.max_iterations; ++it) {
     if (it > 0 && !assemble(report.failure)) return report;
     Convergence c = residual_norms();
-    const double F = full_residual * top_indicator;
+    const double F = dot(full_residual, top_indicator);
     top_displacement = lambda;
-    const double g = dissipation ? dissipation_of_iterate(F0, F) - target
-                                 : solution(neck_below) - solution(neck_above) - target;
+    const double g = dissipation ? dissipation_of_iterate(F0, F) - target : gauge(solution) - target;
     if (it == 0) {
       reference.reference_u = std::max({c.u, c.reference_u, std::abs(F0) * 1e-3});
       reference.reference_nonlocal = std::max(c.nonlocal, c.reference_nonlocal);
@@ -1086,28 +1168,24 @@ NewtonReport GradientDamageSolver::Impl::newton_constrained(bool dissipation, do
 bool GradientDamageSolver::Impl::bordered_step(bool dissipation, double g, double F0, double F, double& lambda,
                                                NewtonReport& report) {
   const double lambda0 = committed_top_displacement;
-  Vector<double>& k = bordered[0];
-  Vector<double>& h = bordered[1];
-  Vector<double>& x1 = bordered[2];
-  Vector<double>& x2 = bordered[3];
-  full_tangent.vmult(k, top_indicator);  // ∂R/∂λ, of this process's cells
-  sum_over_ranks(k);
+  DistributedVector& x1 = bordered[0];
+  DistributedVector& x2 = bordered[1];
   x1 = residual;
   if (!solve_increment(x1, report)) return false;
-  x2 = k;
+  x2 = platen_column;  // ∂R/∂λ
   x2 *= -1.0;
-  increment_constraints.set_zero(x2);
+  for (unsigned i = 0; i < owned_dof.size(); ++i)
+    if (owned_dof[i].constrained) x2.local_element(i) = 0.0;
   if (!solve_increment(x2, report)) return false;
   double ga_x1, ga_x2, g_lambda;
   if (dissipation) {
-    full_tangent.Tvmult(h, top_indicator);  // ∂F/∂a
-    sum_over_ranks(h);
+    DistributedVector& h = platen_row;  // ∂F/∂a, made g_a here (assembled again before its next use)
     h *= 0.5 * (lambda - lambda0);
     h += dissipation_gradient;
-    ga_x1 = h * x1, ga_x2 = h * x2;
-    g_lambda = 0.5 * (F0 + F) + top_indicator * h;
+    ga_x1 = dot(h, x1), ga_x2 = dot(h, x2);
+    g_lambda = 0.5 * (F0 + F) + dot(top_indicator, h);
   } else {
-    ga_x1 = x1(neck_below) - x1(neck_above), ga_x2 = x2(neck_below) - x2(neck_above);
+    ga_x1 = gauge(x1), ga_x2 = gauge(x2);
     g_lambda = 0.0;
   }
   const double denominator = ga_x2 + g_lambda;
@@ -1128,7 +1206,7 @@ bool GradientDamageSolver::Impl::bordered_step(bool dissipation, double g, doubl
   solution.add(scale, x1, dlambda, x2);
   solution.add(dlambda, top_indicator);
   lambda += dlambda;
-  hanging.distribute(solution);
+  distribute(hanging, solution);
   return true;
 }
 
@@ -1166,7 +1244,7 @@ void GradientDamageSolver::Impl::commit() {
 // The committed step's energies (energy.hpp) and, in dynamics, v_n+1 = v_n + Δt[(1 − γ)a_n +
 // γ a_n+1] (the platens' at their speed) and a_n+1.
 void GradientDamageSolver::Impl::commit_step() {
-  const double F0 = committed_full_residual * top_indicator, F = full_residual * top_indicator;
+  const double F0 = dot(committed_full_residual, top_indicator), F = dot(full_residual, top_indicator);
   energy.external += 0.5 * (F0 + F) * (top_displacement - committed_top_displacement);
   std::array<double, 3> step{};  // plastic, damage, confinement
   for_each_point([&](const PointHistory& point) {
@@ -1179,12 +1257,15 @@ void GradientDamageSolver::Impl::commit_step() {
   sum_over_ranks(step.data(), step.size());
   energy.plastic += step[0], energy.damage += step[1], energy.confinement += step[2];
   if (!dynamic) return;
-  for (types::global_dof_index i = 0; i < velocity.size(); ++i)
-    velocity(i) = is_platen_dof[i] ? (top_y_dof[i] ? -platen_velocity : 0.0)
-                  : is_nonlocal_dof[i]
-                      ? 0.0
-                      : velocity(i) + step_time * ((1.0 - integrator.gamma) * acceleration(i) +
-                                                   integrator.gamma * iterate_acceleration(i));
+  for (unsigned i = 0; i < owned_dof.size(); ++i) {
+    const OwnedDof& d = owned_dof[i];
+    velocity.local_element(i) =
+        d.platen     ? (d.top_y ? -platen_velocity : 0.0)
+        : d.nonlocal ? 0.0
+                     : velocity.local_element(i) + step_time * ((1.0 - integrator.gamma) * acceleration.local_element(i) +
+                                                                integrator.gamma * iterate_acceleration.local_element(i));
+  }
+  velocity.update_ghost_values();
   acceleration = iterate_acceleration;
   dynamic_time += step_time;
 }
@@ -1195,37 +1276,82 @@ void GradientDamageSolver::Impl::reject() {
   top_displacement = committed_top_displacement;
 }
 
-// The checkpoint's history: a vector of the committed states in active-cell/q order, the
-// archive bytes of the hand-indexed vector it replaced (so older checkpoints still read).
-// On N processes each sends its cells' states to the first, which puts them in that order: the
-// checkpoint does not depend on the partition, so a run resumes on any number of processes.
-std::vector<material::State> GradientDamageSolver::Impl::committed_states() const {
-  std::vector<std::pair<unsigned, std::vector<material::State>>> mine;
-  for (const auto& cell : triangulation.active_cell_iterators())
+// Each process sends its cells to the first, which orders them by their keys: the checkpoint
+// does not depend on the partition, so a run resumes on any number of processes.
+GradientDamageSolver::Impl::CheckpointCells GradientDamageSolver::Impl::checkpoint_cells() const {
+  const std::array<const DistributedVector*, 4> vectors{&committed_solution, &committed_full_residual, &velocity,
+                                                        &acceleration};
+  CheckpointCells mine;
+  Vector<double> values(fe.n_dofs_per_cell());
+  for (const auto& cell : dof_handler.active_cell_iterators())
     if (owned(cell)) {
-      std::vector<material::State> states;
-      for (const auto& point : cell_history[cell->active_cell_index()]) states.push_back(point->committed);
-      mine.emplace_back(cell->active_cell_index(), std::move(states));
+      mine.keys.push_back(cell->id().template to_binary<2>());
+      for (const DistributedVector* v : vectors) {
+        cell->get_dof_values(*v, values);
+        mine.dof_values.insert(mine.dof_values.end(), values.begin(), values.end());
+      }
+      for (const auto& point : cell_history[cell->active_cell_index()]) mine.states.push_back(point->committed);
     }
-  const auto parts = n_ranks == 1 ? std::vector<decltype(mine)>{std::move(mine)}
-                                  : Utilities::MPI::gather(communicator, mine, 0);
-  std::vector<material::State> states(rank == 0 ? triangulation.n_active_cells() * quadrature.size() : 0);
-  for (const auto& part : parts)
-    for (const auto& [index, cell_states] : part)
-      std::copy(cell_states.begin(), cell_states.end(), states.begin() + std::ptrdiff_t(index * quadrature.size()));
-  return states;
+  if (n_ranks == 1) return mine;
+  const std::vector<CheckpointCells> parts = Utilities::MPI::gather(communicator, mine, 0);
+  CheckpointCells all;
+  if (rank != 0) return all;
+  std::vector<std::pair<CellKey, std::pair<unsigned, std::size_t>>> order;  // key, (part, cell)
+  for (unsigned p = 0; p < parts.size(); ++p)
+    for (std::size_t c = 0; c < parts[p].keys.size(); ++c) order.push_back({parts[p].keys[c], {p, c}});
+  std::sort(order.begin(), order.end());
+  const std::size_t per_cell = vectors.size() * fe.n_dofs_per_cell(), points = quadrature.size();
+  for (const auto& [key, where] : order) {
+    const CheckpointCells& part = parts[where.first];
+    all.keys.push_back(key);
+    const auto values_of = part.dof_values.begin() + std::ptrdiff_t(where.second * per_cell);
+    all.dof_values.insert(all.dof_values.end(), values_of, values_of + std::ptrdiff_t(per_cell));
+    const auto states_of = part.states.begin() + std::ptrdiff_t(where.second * points);
+    all.states.insert(all.states.end(), states_of, states_of + std::ptrdiff_t(points));
+  }
+  return all;
 }
 
-// Every process reads the whole history and keeps its cells'.
-void GradientDamageSolver::Impl::restore_states(const std::vector<material::State>& states) {
-  for (std::size_t cell = 0; cell < cell_history.size(); ++cell)
-    for (std::size_t q = 0; q < cell_history[cell].size(); ++q)
-      cell_history[cell][q]->committed = cell_history[cell][q]->iterate = states[cell * quadrature.size() + q];
+// Every process reads the whole mesh's cells and keeps its own: their points' states and the
+// values at the dofs it owns.
+void GradientDamageSolver::Impl::restore_cells(const CheckpointCells& cells) {
+  const std::size_t per_cell = 4 * fe.n_dofs_per_cell(), points = quadrature.size();
+  const auto n_cells = triangulation.n_global_active_cells();
+  if (cells.keys.size() != n_cells || cells.dof_values.size() != cells.keys.size() * per_cell ||
+      cells.states.size() != cells.keys.size() * points)
+    throw std::invalid_argument("a state of " + std::to_string(cells.keys.size()) + " cells for a mesh of " +
+                                std::to_string(n_cells));
+  std::map<CellKey, std::size_t> index;
+  for (std::size_t c = 0; c < cells.keys.size(); ++c) index.emplace(cells.keys[c], c);
+  const std::array<DistributedVector*, 4> vectors{&committed_solution, &committed_full_residual, &velocity,
+                                                  &acceleration};
+  std::vector<types::global_dof_index> dofs(fe.n_dofs_per_cell());
+  std::string missing;
+  for (const auto& cell : dof_handler.active_cell_iterators()) {
+    if (!owned(cell)) continue;
+    const auto found = index.find(cell->id().template to_binary<2>());
+    if (found == index.end()) {
+      missing = "no state for the cell " + cell->id().to_string();
+      break;
+    }
+    const std::size_t c = found->second;
+    cell->get_dof_indices(dofs);
+    for (std::size_t v = 0; v < vectors.size(); ++v)
+      for (std::size_t i = 0; i < dofs.size(); ++i)
+        if (owned_dofs.is_element(dofs[i])) (*vectors[v])(dofs[i]) = cells.dof_values[c * per_cell + v * dofs.size() + i];
+    const auto& history = cell_history[cell->active_cell_index()];
+    for (std::size_t q = 0; q < points; ++q) history[q]->committed = history[q]->iterate = cells.states[c * points + q];
+  }
+  if (failed_on_any_rank(missing)) throw std::invalid_argument(missing);
+  for (DistributedVector* v : vectors) v->update_ghost_values();
 }
 
-// L2 projection of a quadrature-point quantity onto continuous Q1 nodal values.
-Vector<double> GradientDamageSolver::Impl::project(const std::function<double(const material::State&)>& f) const {
-  Vector<double> rhs(projection_dofs.n_dofs()), nodal(projection_dofs.n_dofs());
+// L2 projection of a quadrature-point quantity onto continuous Q1 nodal values: M x = ∫ φ_i f,
+// by conjugate gradients with Jacobi's preconditioner (M is well conditioned) to 1e-13 of the
+// initial residual.
+PETScWrappers::MPI::Vector GradientDamageSolver::Impl::project(
+    const std::function<double(const material::State&)>& f) const {
+  PETScWrappers::MPI::Vector rhs(projection_owned, communicator), nodal(projection_owned, communicator);
   FEValues<2> v(projection_fe, quadrature, update_values | update_JxW_values);
   Vector<double> local(projection_fe.n_dofs_per_cell());
   std::vector<types::global_dof_index> dofs(projection_fe.n_dofs_per_cell());
@@ -1239,14 +1365,15 @@ Vector<double> GradientDamageSolver::Impl::project(const std::function<double(co
     cell->get_dof_indices(dofs);
     projection_constraints.distribute_local_to_global(local, dofs, rhs);
   }
-  sum_over_ranks(rhs);  // then the same (small, Q1) solve on every process
-  SolverControl control(1000, 1e-14 * rhs.l2_norm() + 1e-300);
-  SolverCG<Vector<double>> cg(control);
-  PreconditionSSOR<SparseMatrix<double>> ssor;
-  ssor.initialize(projection_mass, 1.2);
-  cg.solve(projection_mass, nodal, rhs, ssor);
+  rhs.compress(VectorOperation::add);
+  ReductionControl control(1000, 1e-300, 1e-13);
+  PETScWrappers::SolverCG cg(control, communicator);
+  PETScWrappers::PreconditionJacobi jacobi(projection_mass);
+  cg.solve(projection_mass, nodal, rhs, jacobi);
   projection_constraints.distribute(nodal);
-  return nodal;
+  PETScWrappers::MPI::Vector ghosted(projection_owned, projection_relevant, communicator);
+  ghosted = nodal;
+  return ghosted;
 }
 
 const std::vector<std::pair<std::string, std::function<double(const material::State&)>>>&
@@ -1289,8 +1416,19 @@ double GradientDamageSolver::Impl::cell_average(const typename Triangulation<2>:
   return sum / double(quadrature.size());
 }
 
-typename Triangulation<2>::active_cell_iterator GradientDamageSolver::Impl::cell_around(double x, double y) const {
-  return GridTools::find_active_cell_around_point(triangulation, Point<2>(x, y));
+// Of the cells that hold the point, the one of the least key: its owner's ghost layer holds all
+// of them, so the owner, and only it, finds it here, whatever the partition.
+std::optional<GradientDamageSolver::Impl::CellPoint> GradientDamageSolver::Impl::owned_cell_around(double x,
+                                                                                                   double y) const {
+  std::optional<CellPoint> first;
+  try {
+    for (const auto& [cell, unit] : GridTools::find_all_active_cells_around_point(
+             MappingQ1<2>(), static_cast<const Triangulation<2>&>(triangulation), Point<2>(x, y), 1e-10))
+      if (!cell->is_artificial() && (!first || cell->id() < first->first->id())) first = CellPoint(cell, unit);
+  } catch (const std::exception&) {  // no cell of this process's part of the mesh holds it
+  }
+  if (first && owned(first->first)) return first;
+  return std::nullopt;
 }
 
 GradientDamageSolver::GradientDamageSolver(const scene::Scene& scene, Customisation custom)
@@ -1312,15 +1450,13 @@ NewtonReport GradientDamageSolver::solve_neck(double shortening, double dt) {
   return impl_->newton_constrained(false, shortening);
 }
 
-double GradientDamageSolver::neck_shortening() const {
-  return impl_->committed_solution(impl_->neck_below) - impl_->committed_solution(impl_->neck_above);
-}
+double GradientDamageSolver::neck_shortening() const { return impl_->gauge(impl_->committed_solution); }
 
 double GradientDamageSolver::platen_displacement() const { return impl_->top_displacement; }
 
 double GradientDamageSolver::step_dissipation() const {
   const Impl& m = *impl_;
-  return m.dissipation_of_iterate(m.committed_full_residual * m.top_indicator, m.full_residual * m.top_indicator);
+  return m.dissipation_of_iterate(m.dot(m.committed_full_residual, m.top_indicator), m.dot(m.full_residual, m.top_indicator));
 }
 
 void GradientDamageSolver::commit() { impl_->commit(); }
@@ -1332,8 +1468,7 @@ std::string GradientDamageSolver::committed_state() const {
   std::ostringstream bytes;
   {
     boost::archive::binary_oarchive archive(bytes);
-    archive << m.committed_solution << m.committed_full_residual << m.committed_top_displacement
-            << m.committed_states() << m.velocity << m.acceleration << m.dynamic_time << m.time << m.energy.external
+    archive << m.checkpoint_cells() << m.committed_top_displacement << m.dynamic_time << m.time << m.energy.external
             << m.energy.plastic << m.energy.damage << m.energy.confinement;
   }
   return bytes.str();
@@ -1343,25 +1478,15 @@ void GradientDamageSolver::restore_committed_state(const std::string& archive_by
   Impl& m = *impl_;
   std::istringstream bytes(archive_bytes);
   boost::archive::binary_iarchive archive(bytes);
-  Vector<double> solution, full_residual;
+  Impl::CheckpointCells cells;
   double top_displacement = 0.0;
-  std::vector<material::State> history;
-  Vector<double> velocity, acceleration;
   double dynamic_time = 0.0, time = 0.0;
   Impl::EnergySums energy;
-  archive >> solution >> full_residual >> top_displacement >> history >> velocity >> acceleration >> dynamic_time >>
-      time >> energy.external >> energy.plastic >> energy.damage >> energy.confinement;
-  const std::size_t points = m.triangulation.n_active_cells() * m.quadrature.size();
-  if (solution.size() != m.dof_handler.n_dofs() || full_residual.size() != m.dof_handler.n_dofs() ||
-      history.size() != points)
-    throw std::invalid_argument("a state of " + std::to_string(solution.size()) + " dofs and " +
-                                std::to_string(history.size()) + " quadrature points for a mesh of " +
-                                std::to_string(m.dof_handler.n_dofs()) + " and " + std::to_string(points));
-  m.committed_solution = m.solution = solution;
-  m.committed_full_residual = full_residual;
+  archive >> cells >> top_displacement >> dynamic_time >> time >> energy.external >> energy.plastic >> energy.damage >>
+      energy.confinement;
+  m.restore_cells(cells);
+  m.solution = m.committed_solution;
   m.committed_top_displacement = m.top_displacement = top_displacement;
-  m.restore_states(history);
-  m.velocity = velocity, m.acceleration = acceleration;
   m.dynamic_time = dynamic_time, m.time = time;  // the VTU's TIME goes on from the checkpoint's
   m.energy = energy;
 }
@@ -1377,11 +1502,13 @@ Measures GradientDamageSolver::measures() const {
   const Impl& m = *impl_;
   Measures out;
   const double W = m.scene.geometry.width, sigma_c = m.scene.loading.confining;
-  double top_reaction = 0.0, bottom_reaction = 0.0;
-  for (types::global_dof_index i = 0; i < m.committed_full_residual.size(); ++i) {
-    if (m.top_y_dof[i]) top_reaction += m.committed_full_residual(i);
-    if (m.bottom_y_dof[i]) bottom_reaction += m.committed_full_residual(i);
+  std::array<double, 2> reactions{};  // top, bottom
+  for (unsigned i = 0; i < m.owned_dof.size(); ++i) {
+    if (m.owned_dof[i].top_y) reactions[0] += m.committed_full_residual.local_element(i);
+    if (m.owned_dof[i].bottom_y) reactions[1] += m.committed_full_residual.local_element(i);
   }
+  m.sum_over_ranks(reactions.data(), reactions.size());
+  const double top_reaction = reactions[0], bottom_reaction = reactions[1];
   const double H = m.scene.geometry.height;
   out.axial_strain = -m.committed_top_displacement / H;
   out.axial_force = top_reaction + sigma_c * W;
@@ -1431,45 +1558,49 @@ Measures GradientDamageSolver::measures() const {
 
 double GradientDamageSolver::nonlocal_strain_at(double x, double y) const {
   const Impl& m = *impl_;
-  if (m.gradient) {
-    Vector<double> value(3);
-    VectorTools::point_value(m.dof_handler, m.committed_solution, Point<2>(x, y), value);
-    return value(2);
+  if (!m.gradient) return m.cell_value_at(x, y, [](const material::State& s) { return s.kappa; });
+  std::optional<double> mine;
+  if (const auto cell = m.owned_cell_around(x, y)) {
+    FEValues<2> values(m.fe, Quadrature<2>(cell->second), update_values);
+    values.reinit(typename DoFHandler<2>::active_cell_iterator(&m.triangulation, cell->first->level(),
+                                                                cell->first->index(), &m.dof_handler));
+    std::vector<double> value(1);
+    values[m.nonlocal].get_function_values(m.committed_solution, value);
+    mine = value[0];
   }
-  const auto cell = m.cell_around(x, y);
-  return m.cell_value(cell, [](const material::State& s) { return s.kappa; });
+  const auto value = m.from_first_holder(mine);
+  if (!value) throw std::invalid_argument("no cell of the mesh holds (" + std::to_string(x) + ", " + std::to_string(y) + ")");
+  return *value;
 }
 
 double GradientDamageSolver::accumulated_plastic_strain_at(double x, double y) const {
-  return impl_->cell_value(impl_->cell_around(x, y),
-                           [](const material::State& s) { return s.accumulated_plastic_strain; });
+  return impl_->cell_value_at(x, y, [](const material::State& s) { return s.accumulated_plastic_strain; });
 }
 
 double GradientDamageSolver::damage_at(double x, double y) const {
-  return impl_->cell_value(impl_->cell_around(x, y), [](const material::State& s) { return s.damage; });
+  return impl_->cell_value_at(x, y, [](const material::State& s) { return s.damage; });
 }
 
-// Every cell on every process: each process gives its cells' averages, zeros elsewhere, summed.
+// Every cell on every process, in the order of their keys: each process gives its own cells.
 std::vector<CellSample> GradientDamageSolver::cell_samples() const {
   const Impl& m = *impl_;
-  constexpr std::size_t fields = 4;  // eps_acc_p, damage, pc, kappa
-  std::vector<double> values(fields * m.triangulation.n_active_cells(), 0.0);
+  std::vector<std::pair<CellKey, std::array<double, 8>>> mine;
   for (const auto& cell : m.triangulation.active_cell_iterators())
-    if (m.owned(cell)) {
-      double* v = values.data() + fields * cell->active_cell_index();
-      v[0] = m.cell_average(cell, [](const material::State& s) { return s.accumulated_plastic_strain; });
-      v[1] = m.cell_average(cell, [](const material::State& s) { return s.damage; });
-      v[2] = m.cell_average(cell, [](const material::State& s) { return s.pc; });
-      v[3] = m.cell_average(cell, [](const material::State& s) { return s.kappa; });
-    }
-  m.sum_over_ranks(values.data(), values.size());
+    if (m.owned(cell))
+      mine.push_back({cell->id().template to_binary<2>(),
+                      {cell->center()[0], cell->center()[1], cell->extent_in_direction(0), cell->extent_in_direction(1),
+                       m.cell_average(cell, [](const material::State& s) { return s.accumulated_plastic_strain; }),
+                       m.cell_average(cell, [](const material::State& s) { return s.damage; }),
+                       m.cell_average(cell, [](const material::State& s) { return s.pc; }),
+                       m.cell_average(cell, [](const material::State& s) { return s.kappa; })}});
+  std::vector<std::pair<CellKey, std::array<double, 8>>> all;
+  for (auto& part : m.n_ranks == 1 ? std::vector<decltype(mine)>{std::move(mine)}
+                                   : Utilities::MPI::all_gather(m.communicator, mine))
+    all.insert(all.end(), part.begin(), part.end());
+  std::sort(all.begin(), all.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
   std::vector<CellSample> out;
-  out.reserve(m.triangulation.n_active_cells());
-  for (const auto& cell : m.triangulation.active_cell_iterators()) {
-    const double* v = values.data() + fields * cell->active_cell_index();
-    out.push_back({cell->center()[0], cell->center()[1], cell->extent_in_direction(0), cell->extent_in_direction(1),
-                   v[0], v[1], v[2], v[3]});
-  }
+  out.reserve(all.size());
+  for (const auto& [key, v] : all) out.push_back({v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7]});
   return out;
 }
 
@@ -1497,8 +1628,10 @@ unsigned set_threads(int threads) {
 std::vector<double> GradientDamageSolver::nodal_field(const std::string& name) const {
   for (const auto& [field, f] : Impl::output_fields())
     if (field == name) {
-      const Vector<double> v = impl_->project(f);
-      return {v.begin(), v.end()};
+      const PETScWrappers::MPI::Vector v = impl_->project(f);
+      std::vector<double> values;
+      for (const auto i : impl_->projection_owned) values.push_back(v(i));
+      return values;
     }
   throw std::invalid_argument("no output field '" + name + "'");
 }
@@ -1542,7 +1675,7 @@ void GradientDamageSolver::timed(const std::string& phase, const std::function<v
 }
 
 std::size_t GradientDamageSolver::dofs() const { return impl_->dof_handler.n_dofs(); }
-std::size_t GradientDamageSolver::cells() const { return impl_->triangulation.n_active_cells(); }
+std::size_t GradientDamageSolver::cells() const { return impl_->triangulation.n_global_active_cells(); }
 double GradientDamageSolver::width() const { return impl_->scene.geometry.width; }
 double GradientDamageSolver::height() const { return impl_->scene.geometry.height; }
 double GradientDamageSolver::time() const { return impl_->time; }
@@ -1551,15 +1684,13 @@ std::string GradientDamageSolver::write_snapshot(const std::filesystem::path& fo
   const Impl& m = *impl_;
   DataOut<2> out;
   out.attach_dof_handler(m.dof_handler);
-  out.set_cell_selection(
-      [&m](const typename Triangulation<2>::cell_iterator& cell) { return cell->is_active() && m.owned(cell); });
   std::vector<std::string> names = {"u", "u", "nonlocal_eq_strain"};
   std::vector<DataComponentInterpretation::DataComponentInterpretation> kinds = {
       DataComponentInterpretation::component_is_part_of_vector, DataComponentInterpretation::component_is_part_of_vector,
       DataComponentInterpretation::component_is_scalar};
   out.add_data_vector(m.committed_solution, names, DataOut<2>::type_dof_data, kinds);
   // The material state projected to nodes (L2, continuous Q1), one field each.
-  std::vector<Vector<double>> nodal;
+  std::vector<PETScWrappers::MPI::Vector> nodal;
   for (const auto& [name, f] : Impl::output_fields()) nodal.push_back(m.project(f));
   for (std::size_t k = 0; k < nodal.size(); ++k)
     out.add_data_vector(m.projection_dofs, nodal[k], Impl::output_fields()[k].first);

@@ -41,29 +41,21 @@ void check(PetscErrorCode code, const char* call) {
   if (code != 0) throw std::runtime_error(std::string(call) + " returned PETSc error " + std::to_string(code));
 }
 
-// PETSc started before any member makes a PETSc object (the matrix wrapper makes one empty).
-struct RuntimeStarted {
-  RuntimeStarted() { start_parallel_runtime(); }
-};
-
 // The processes' tangents summed into a PETSc matrix whose rows are distributed as those of
 // `rows_pattern` and preallocated from it, and a KSP on it; the subclasses choose the method.
 class PetscTangent : private RuntimeStarted, public TangentFactorisation {
  public:
-  PetscTangent(const DynamicSparsityPattern& rows_pattern, MPI_Comm communicator)
-      : owned(rows_pattern.row_index_set()), communicator(communicator) {
+  PetscTangent(const IndexSet& owned_rows, const DynamicSparsityPattern& rows_pattern, MPI_Comm communicator)
+      : owned(owned_rows), communicator(communicator) {
     if (!owned.is_contiguous()) throw std::logic_error("PETSc's rows of a process must be contiguous");
     petsc_matrix.reinit(owned, owned, rows_pattern, communicator);
     check(VecCreateMPI(communicator, PetscInt(owned.n_elements()), PetscInt(owned.size()), &rhs), "VecCreateMPI");
     check(VecDuplicate(rhs, &x), "VecDuplicate");
-    check(VecScatterCreateToAll(x, &to_all, &x_all), "VecScatterCreateToAll");
     check(KSPCreate(communicator, &ksp), "KSPCreate");
     check(KSPGetPC(ksp, &pc), "KSPGetPC");
   }
   ~PetscTangent() override {
     KSPDestroy(&ksp);
-    VecScatterDestroy(&to_all);
-    VecDestroy(&x_all);
     VecDestroy(&rhs);
     VecDestroy(&x);
   }
@@ -83,23 +75,23 @@ class PetscTangent : private RuntimeStarted, public TangentFactorisation {
                                          std::to_string(int(reason)) + ")");
   }
 
-  // b's owned rows in, x gathered whole onto every process.
-  void solve(Vector<double>& rhs_and_solution) override {
+  // b's owned rows in, x's out.
+  void solve(ArrayView<double> rhs_and_solution) override {
+    if (rhs_and_solution.size() != owned.n_elements())
+      throw std::logic_error("a right-hand side of " + std::to_string(rhs_and_solution.size()) + " rows for " +
+                             std::to_string(owned.n_elements()));
     PetscScalar* values;
     check(VecGetArray(rhs, &values), "VecGetArray");
-    const auto first = rhs_and_solution.begin() + std::ptrdiff_t(owned.nth_index_in_set(0));
-    std::copy(first, first + std::ptrdiff_t(owned.n_elements()), values);
+    std::copy(rhs_and_solution.begin(), rhs_and_solution.end(), values);
     check(VecRestoreArray(rhs, &values), "VecRestoreArray");
     check(KSPSolve(ksp, rhs, x), "KSPSolve");
     KSPConvergedReason reason;
     check(KSPGetConvergedReason(ksp, &reason), "KSPGetConvergedReason");
     if (reason < 0) throw std::runtime_error(failure(reason));
-    check(VecScatterBegin(to_all, x, x_all, INSERT_VALUES, SCATTER_FORWARD), "VecScatterBegin");
-    check(VecScatterEnd(to_all, x, x_all, INSERT_VALUES, SCATTER_FORWARD), "VecScatterEnd");
     const PetscScalar* solution;
-    check(VecGetArrayRead(x_all, &solution), "VecGetArrayRead");
+    check(VecGetArrayRead(x, &solution), "VecGetArrayRead");
     std::copy(solution, solution + rhs_and_solution.size(), rhs_and_solution.begin());
-    check(VecRestoreArrayRead(x_all, &solution), "VecRestoreArrayRead");
+    check(VecRestoreArrayRead(x, &solution), "VecRestoreArrayRead");
   }
 
  protected:
@@ -130,14 +122,13 @@ class PetscTangent : private RuntimeStarted, public TangentFactorisation {
   const MPI_Comm communicator;
   std::vector<PETScWrappers::MatrixBase::size_type> columns;
   std::vector<PetscScalar> values;
-  Vec rhs = nullptr, x = nullptr, x_all = nullptr;
-  VecScatter to_all = nullptr;
+  Vec rhs = nullptr, x = nullptr;
 };
 
 class MumpsFactorisation final : public PetscTangent {
  public:
-  MumpsFactorisation(const DynamicSparsityPattern& rows_pattern, MPI_Comm communicator)
-      : PetscTangent(rows_pattern, communicator) {
+  MumpsFactorisation(const IndexSet& owned_rows, const DynamicSparsityPattern& rows_pattern, MPI_Comm communicator)
+      : PetscTangent(owned_rows, rows_pattern, communicator) {
     check(KSPSetType(ksp, KSPPREONLY), "KSPSetType");
     check(PCSetType(pc, PCLU), "PCSetType");
     check(PCFactorSetMatSolverType(pc, MATSOLVERMUMPS), "PCFactorSetMatSolverType");
@@ -160,8 +151,9 @@ class MumpsFactorisation final : public PetscTangent {
 
 class GmresAmgSolver final : public PetscTangent {
  public:
-  GmresAmgSolver(double relative_tolerance, const DynamicSparsityPattern& rows_pattern, MPI_Comm communicator)
-      : PetscTangent(rows_pattern, communicator), tolerance(relative_tolerance) {
+  GmresAmgSolver(double relative_tolerance, const IndexSet& owned_rows, const DynamicSparsityPattern& rows_pattern,
+                 MPI_Comm communicator)
+      : PetscTangent(owned_rows, rows_pattern, communicator), tolerance(relative_tolerance) {
     check(KSPSetType(ksp, KSPGMRES), "KSPSetType");
     check(KSPSetPCSide(ksp, PC_RIGHT), "KSPSetPCSide");
     check(KSPSetNormType(ksp, KSP_NORM_UNPRECONDITIONED), "KSPSetNormType");
@@ -196,24 +188,26 @@ class GmresAmgSolver final : public PetscTangent {
 
 }  // namespace
 
-std::unique_ptr<TangentFactorisation> make_mumps_factorisation(const DynamicSparsityPattern& rows_pattern,
+std::unique_ptr<TangentFactorisation> make_mumps_factorisation(const IndexSet& owned_rows,
+                                                               const DynamicSparsityPattern& rows_pattern,
                                                                MPI_Comm communicator) {
-  return std::make_unique<MumpsFactorisation>(rows_pattern, communicator);
+  return std::make_unique<MumpsFactorisation>(owned_rows, rows_pattern, communicator);
 }
 
-std::unique_ptr<TangentFactorisation> make_gmres_amg_solver(double relative_tolerance,
+std::unique_ptr<TangentFactorisation> make_gmres_amg_solver(double relative_tolerance, const IndexSet& owned_rows,
                                                             const DynamicSparsityPattern& rows_pattern,
                                                             MPI_Comm communicator) {
-  return std::make_unique<GmresAmgSolver>(relative_tolerance, rows_pattern, communicator);
+  return std::make_unique<GmresAmgSolver>(relative_tolerance, owned_rows, rows_pattern, communicator);
 }
 
 std::unique_ptr<TangentFactorisation> make_tangent_factorisation(const scene::FemSettings& settings,
+                                                                 const IndexSet& owned_rows,
                                                                  const DynamicSparsityPattern& rows_pattern,
                                                                  MPI_Comm communicator) {
   switch (settings.linear_solver) {
-    case scene::LinearSolver::mumps: return make_mumps_factorisation(rows_pattern, communicator);
+    case scene::LinearSolver::mumps: return make_mumps_factorisation(owned_rows, rows_pattern, communicator);
     case scene::LinearSolver::gmres_amg:
-      return make_gmres_amg_solver(settings.linear_tolerance, rows_pattern, communicator);
+      return make_gmres_amg_solver(settings.linear_tolerance, owned_rows, rows_pattern, communicator);
     case scene::LinearSolver::umfpack: break;
   }
   return make_umfpack_factorisation();

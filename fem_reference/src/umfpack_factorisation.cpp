@@ -32,7 +32,7 @@ class UmfpackFactorisation final : public TangentFactorisation {
   UmfpackFactorisation& operator=(const UmfpackFactorisation&) = delete;
 
   void factorise(const SparseMatrix<double>& matrix) override;
-  void solve(Vector<double>& rhs_and_solution) override;
+  void solve(ArrayView<double> rhs_and_solution) override;
   std::string name() const override { return "UMFPACK"; }
   std::string describe() const override;
 
@@ -43,7 +43,7 @@ class UmfpackFactorisation final : public TangentFactorisation {
   // The pattern, rows sorted by column; sorted_position[k]: where the k-th stored entry goes.
   std::vector<SuiteSparse_long> row_start, column;
   std::vector<std::size_t> sorted_position;
-  std::vector<double> value;
+  std::vector<double> value, rhs;  // the matrix's values; b of a solve
   std::array<double, UMFPACK_CONTROL> control{};
   std::array<double, UMFPACK_INFO> info{};
   void* symbolic = nullptr;
@@ -112,9 +112,9 @@ void UmfpackFactorisation::factorise(const SparseMatrix<double>& matrix) {
   }
 }
 
-void UmfpackFactorisation::solve(Vector<double>& x) {
-  const Vector<double> b(x);
-  const auto status = umfpack_dl_solve(UMFPACK_At, row_start.data(), column.data(), value.data(), x.begin(), b.begin(),
+void UmfpackFactorisation::solve(ArrayView<double> x) {
+  rhs.assign(x.begin(), x.end());
+  const auto status = umfpack_dl_solve(UMFPACK_At, row_start.data(), column.data(), value.data(), x.data(), rhs.data(),
                                        numeric, control.data(), nullptr);
   if (status != UMFPACK_OK) throw std::runtime_error("umfpack_dl_solve returned status " + std::to_string(status));
 }

@@ -309,6 +309,18 @@ std::vector<double> preconsolidation_field(const Scene& scene, std::size_t n) {
   return pc0;
 }
 
+double preconsolidation_at(const Scene& scene, const std::vector<std::uint32_t>& point) {
+  const double mean = scene.model.parameters.pc0;
+  if (!scene.heterogeneity) return mean;
+  const std::uint64_t seed = scene.heterogeneity->seed;
+  std::vector<std::uint32_t> words{std::uint32_t(seed), std::uint32_t(seed >> 32)};
+  words.insert(words.end(), point.begin(), point.end());
+  std::seed_seq sequence(words.begin(), words.end());
+  std::mt19937_64 random(sequence);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  return mean * (1.0 + scene.heterogeneity->relative_sd * normal(random));
+}
+
 double gradient_length_squared(const DamageSettings& d, double spacing, double h) {
   if (d.length) return *d.length * *d.length;
   if (d.length_over_spacing) return std::pow(*d.length_over_spacing * spacing, 2);

@@ -1,6 +1,6 @@
 # Two FEM runs of one scene against each other, as made on different numbers of processes:
 #   compare_fem_runs.py RUN_A RUN_B
-# They must take the same load steps (equal γ_a in every row of curve.csv) and agree on every
+# They must take the same load steps (γ_a in every row of curve.csv, to 1e-9) and agree on every
 # measured column, and on the last snapshot's fields (read with meshio), to 1e-6 of the column's
 # (or field's) largest magnitude. A snapshot of N processes is a pvtu whose pieces (one per
 # process) meshio reads one by one: every cell in exactly one piece, so the pieces' points joined
@@ -53,7 +53,10 @@ a_dir, b_dir = Path(sys.argv[1]), Path(sys.argv[2])
 a, b = curve(a_dir), curve(b_dir)
 if len(a) != len(b):
     fail(f"{len(a)} rows against {len(b)}")
-if any(x["axial_strain"] != y["axial_strain"] for x, y in zip(a, b)):
+# Under displacement control the steps' strains are the same numbers; under a path control they
+# are solved for, to round-off that the dissipation control amplifies (1.2e-11 measured through
+# the snap). A cut step moves them by a step, 1e-3 of the strain or more.
+if relative_difference(np.array([r["axial_strain"] for r in a]), np.array([r["axial_strain"] for r in b])) > 1e-9:
     fail("the load steps differ")
 if a[-1]["max_damage"] <= 0.0:
     fail("the runs never damage: the comparison would not reach the nonlocal terms")

@@ -63,7 +63,7 @@ double solution_error(TangentFactorisation& lu, const SparseMatrix<double>& a, s
   for (auto& v : exact) v = entry(random);
   a.vmult(x, exact);
   lu.factorise(a);
-  lu.solve(x);
+  lu.solve(make_array_view(x));
   x -= exact;
   return x.linfty_norm();
 }
@@ -109,7 +109,7 @@ TEST_P(LinearSolver, ASingularMatrixThrowsNamingIt) {
     lu->factorise(a);
     Vector<double> x(a.m());
     x = 1.0;
-    lu->solve(x);
+    lu->solve(make_array_view(x));
     FAIL() << "a matrix with a zero row was solved by " << lu->name();
   } catch (const std::runtime_error& e) {
     const std::string what = e.what();
@@ -124,11 +124,13 @@ INSTANTIATE_TEST_SUITE_P(
     testing::Values(
         Backend{"umfpack", [](const DynamicSparsityPattern&) { return fem::make_umfpack_factorisation(); }, 1e-12},
         Backend{"mumps",
-                [](const DynamicSparsityPattern& rows) { return fem::make_mumps_factorisation(rows, MPI_COMM_WORLD); },
+                [](const DynamicSparsityPattern& rows) {
+                  return fem::make_mumps_factorisation(rows.row_index_set(), rows, MPI_COMM_WORLD);
+                },
                 1e-12},
         Backend{"gmres_amg",
                 [](const DynamicSparsityPattern& rows) {
-                  return fem::make_gmres_amg_solver(1e-12, rows, MPI_COMM_WORLD);
+                  return fem::make_gmres_amg_solver(1e-12, rows.row_index_set(), rows, MPI_COMM_WORLD);
                 },
                 1e-10}),
     [](const testing::TestParamInfo<Backend>& info) { return std::string(info.param.name); });

@@ -259,23 +259,50 @@ TEST(Scene, BadClampedPlatesAreRejectedWithTheKeyAndRange) {
 
 // The p_c0 field: N(mean, (SD·mean)²) per point, the same for one seed, another for another seed.
 // 2e5 points: the sample mean and SD are within 4 standard errors (SE of the mean SD/√n, of the SD
-// SD/√(2n)).
+// SD/√(2n)), and the correlation of successive points within 4/√n of 0.
+namespace {
+void expect_normal_field(const std::vector<double>& field, double pc0, double relative_sd) {
+  const auto n = double(field.size());
+  double sum = 0.0, squares = 0.0, lagged = 0.0;
+  for (double v : field) sum += v;
+  const double mean = sum / n;
+  for (std::size_t i = 0; i < field.size(); ++i) {
+    squares += (field[i] - mean) * (field[i] - mean);
+    if (i > 0) lagged += (field[i] - mean) * (field[i - 1] - mean);
+  }
+  const double sd = std::sqrt(squares / (n - 1.0)), expected_sd = relative_sd * std::abs(pc0);
+  EXPECT_NEAR(mean, pc0, 4.0 * expected_sd / std::sqrt(n));
+  EXPECT_NEAR(sd, expected_sd, 4.0 * expected_sd / std::sqrt(2.0 * n));
+  EXPECT_NEAR(lagged / squares, 0.0, 4.0 / std::sqrt(n)) << "successive points correlated";
+}
+}  // namespace
+
 TEST(Scene, ThePreconsolidationFieldIsNormalAndReproducibleFromItsSeed) {
   const std::string het = base + "[sph]\ndelta = 1e-3\n[heterogeneity]\nrelative_sd = 0.03\nseed = ";
   const Scene s = load_scene(write(het + "20263\n"));
   const std::size_t n = 200000;
   const std::vector<double> field = preconsolidation_field(s, n);
   ASSERT_EQ(field.size(), n);
-  double sum = 0.0, squares = 0.0;
-  for (double v : field) sum += v;
-  const double mean = sum / double(n);
-  for (double v : field) squares += (v - mean) * (v - mean);
-  const double sd = std::sqrt(squares / double(n - 1)), pc0 = s.model.parameters.pc0;
-  const double expected_sd = 0.03 * std::abs(pc0);
-  EXPECT_NEAR(mean, pc0, 4.0 * expected_sd / std::sqrt(double(n)));
-  EXPECT_NEAR(sd, expected_sd, 4.0 * expected_sd / std::sqrt(2.0 * double(n)));
+  expect_normal_field(field, s.model.parameters.pc0, 0.03);
+  const double pc0 = s.model.parameters.pc0;
   EXPECT_EQ(preconsolidation_field(s, n), field) << "one seed, two fields";
   EXPECT_NE(preconsolidation_field(load_scene(write(het + "20264\n")), n), field) << "another seed, the same field";
   const Scene homogeneous = load_scene(write(base + "[sph]\ndelta = 1e-3\n"));
   EXPECT_EQ(preconsolidation_field(homogeneous, 3), std::vector<double>(3, pc0));
+}
+
+// The FEM's draw keyed by the point (its cell's key and q, as the FEM makes them): the same field,
+// each value a function of the seed and its key only, whatever the order of the calls.
+TEST(Scene, ThePreconsolidationOfAKeyedPointIsNormalAndDependsOnTheKeyAlone) {
+  const std::string het = base + "[sph]\ndelta = 1e-3\n[heterogeneity]\nrelative_sd = 0.03\nseed = ";
+  const Scene s = load_scene(write(het + "20263\n"));
+  std::vector<double> field;
+  for (std::uint32_t cell = 0; cell < 50000; ++cell)
+    for (std::uint32_t q = 0; q < 4; ++q) field.push_back(preconsolidation_at(s, {cell % 97, 3, cell, 0, q}));
+  expect_normal_field(field, s.model.parameters.pc0, 0.03);
+  EXPECT_EQ(preconsolidation_at(s, {49999 % 97, 3, 49999, 0, 3}), field.back()) << "not the key's alone";
+  EXPECT_NE(preconsolidation_at(load_scene(write(het + "20264\n")), {49999 % 97, 3, 49999, 0, 3}), field.back())
+      << "another seed, the same value";
+  const Scene homogeneous = load_scene(write(base + "[sph]\ndelta = 1e-3\n"));
+  EXPECT_EQ(preconsolidation_at(homogeneous, {1, 2, 3}), homogeneous.model.parameters.pc0);
 }

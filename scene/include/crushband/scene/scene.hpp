@@ -143,6 +143,10 @@ bool in_notch(const Notch& n, double inward, double y, double mid);
 // p_c0 of n material points in their order: the preset's value, or drawn from the scene's
 // normal field (SD relative to the mean) with its recorded seed.
 std::vector<double> preconsolidation_field(const Scene& scene, std::size_t n);
+// p_c0 of the material point named by `point` (the FEM: its cell's key and its quadrature point),
+// drawn from the same normal field with a generator seeded by the recorded seed and `point`
+// alone, so that it does not depend on the order in which the points are visited.
+double preconsolidation_at(const Scene& scene, const std::vector<std::uint32_t>& point);
 
 // l² of the gradient model: from damage.l or damage.l_over_delta × spacing, by default
 // A2 = 5h²/36 of the 2D Wendland kernel (docs/model.md §3), so SPH and FEM share one length.
