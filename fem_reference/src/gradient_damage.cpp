@@ -7,8 +7,8 @@
 // parallel::distributed::Triangulation (p4est), of which a process holds its own cells, one
 // layer of ghost cells around them and a coarse rest; it numbers the dofs of its cells (its
 // locally owned dofs, contiguous), keeps the quadrature history of its cells only, assembles
-// them, and owns the rows of its dofs in PETSc's distributed matrix, which MUMPS factorises
-// across the processes. The vectors of the Newton loop are distributed (deal.II's
+// them into the rows of PETSc's distributed matrix (each process owns those of its dofs), which
+// MUMPS factorises across the processes. The vectors of the Newton loop are distributed (deal.II's
 // LinearAlgebra::distributed::Vector) over the owned dofs, with the ghost values of the dofs
 // of the process's cells (its locally relevant dofs) where the cells read them. Every scalar
 // the Newton loop branches on (norms, the line search's merit, the path constraint) is summed
@@ -36,7 +36,7 @@
 #include <deal.II/grid/tria.h>
 #include <deal.II/lac/affine_constraints.h>
 // The library instantiates distribute_local_to_global for its own pairs of matrix and vector;
-// ours (a process's SparseMatrix, a distributed vector) is instantiated here.
+// ours (PETSc's matrix, deal.II's distributed vector) is instantiated here.
 #include <deal.II/lac/affine_constraints.templates.h>
 #include <deal.II/lac/dynamic_sparsity_pattern.h>
 #include <deal.II/lac/la_parallel_vector.h>
@@ -45,7 +45,6 @@
 #include <deal.II/lac/petsc_sparse_matrix.h>
 #include <deal.II/lac/petsc_vector.h>
 #include <deal.II/lac/solver_control.h>
-#include <deal.II/lac/sparse_matrix.h>
 #include <deal.II/lac/sparsity_tools.h>
 #include <deal.II/numerics/data_out.h>
 #include <deal.II/numerics/vector_tools.h>
@@ -368,11 +367,10 @@ struct GradientDamageSolver::Impl : private RuntimeStarted {
   IndexSet owned_dofs, relevant_dofs;
   std::vector<OwnedDof> owned_dof;
   AffineConstraints<double> hanging, increment_constraints;  // on the relevant dofs
-  // This process's cells' tangent (global numbering, their rows only), summed into the
-  // factorisation's matrix, by [fem] linear_solver, what depends on the pattern alone kept for
-  // the run.
-  SparsityPattern sparsity;
-  SparseMatrix<double> tangent;
+  // The tangent, PETSc's, with the rows of owned_dofs on this process (which its own cells and
+  // the other processes' add to), and its factorisation by [fem] linear_solver, what depends on
+  // the pattern alone kept for the run.
+  PETScWrappers::MPI::SparseMatrix tangent;
   std::unique_ptr<TangentFactorisation> factorisation;
   // The indicator w of the top platen's u_y dofs, and the unconstrained tangent's K_full·w
   // (∂R/∂λ) and K_fullᵀ·w (∂F/∂a), assembled for the path controls.
@@ -525,17 +523,14 @@ void GradientDamageSolver::Impl::setup_dofs_and_constraints() {
   increment_constraints.close();
 }
 
-// The tangent a process assembles has the pattern of its own cells, so that its memory and its
-// copy into the linear solver are its share of the mesh's; the solver's rows are preallocated
-// with the columns of all cells, since other processes' cells add to them (step-40).
+// The tangent's rows of this process are preallocated with the columns of all cells that touch
+// them, its own and the other processes' (step-40's distribute_sparsity_pattern).
 void GradientDamageSolver::Impl::setup_matrices() {
-  const types::global_dof_index n = dof_handler.n_dofs();
-  DynamicSparsityPattern dsp(n, n, relevant_dofs);
+  DynamicSparsityPattern dsp(relevant_dofs);
   DoFTools::make_sparsity_pattern(dof_handler, dsp, increment_constraints, false);
-  sparsity.copy_from(dsp);
-  tangent.reinit(sparsity);
   SparsityTools::distribute_sparsity_pattern(dsp, owned_dofs, communicator, relevant_dofs);
-  factorisation = make_tangent_factorisation(settings, owned_dofs, dsp, communicator);
+  tangent.reinit(owned_dofs, owned_dofs, dsp, communicator);
+  factorisation = make_tangent_factorisation(settings, communicator);
   for (auto* v : {&solution, &committed_solution, &residual, &full_residual, &committed_full_residual,
                   &dissipation_gradient, &increment, &velocity, &acceleration, &iterate_acceleration, &inertia_field,
                   &line_start, &top_indicator, &platen_column, &platen_row, &bordered[0], &bordered[1]})
@@ -824,16 +819,17 @@ bool GradientDamageSolver::Impl::assemble(std::string& failure) {
   return assembled_on_all_ranks(failed, failure);
 }
 
-// The processes' parts of the residuals sent to the dofs' owners and summed there; a failed
-// material update on any process fails the assembly on all, with the first failing process's
-// diagnostic.
+// The processes' parts of the tangent and the residuals sent to the dofs' owners and summed
+// there (always: PETSc's matrix must be assembled before it is zeroed again); a failed material
+// update on any process fails the assembly on all, with the first failing process's diagnostic.
 bool GradientDamageSolver::Impl::assembled_on_all_ranks(bool failed, std::string& failure) {
-  std::string why = failed ? failure : std::string();
-  if (failed_on_any_rank(why)) return failure = why, false;
+  tangent.compress(VectorOperation::add);
   residual.compress(VectorOperation::add);
   full_residual.compress(VectorOperation::add);
   if (path_controlled) platen_column.compress(VectorOperation::add), platen_row.compress(VectorOperation::add);
   if (dissipation_controlled) dissipation_gradient.compress(VectorOperation::add);
+  std::string why = failed ? failure : std::string();
+  if (failed_on_any_rank(why)) return failure = why, false;
   return true;
 }
 

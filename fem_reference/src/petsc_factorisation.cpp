@@ -3,10 +3,8 @@
 // that a singular tangent is caught there and both right-hand sides of a bordered step reuse
 // it), and GMRES right-preconditioned by BoomerAMG, converged on the true residual. PETSc keeps
 // the symbolic analysis while the nonzero pattern stays the same.
-#include <deal.II/base/index_set.h>
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/multithread_info.h>
-#include <deal.II/lac/dynamic_sparsity_pattern.h>
 #include <deal.II/lac/petsc_sparse_matrix.h>
 
 #include <petscksp.h>
@@ -16,7 +14,6 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
-#include <vector>
 
 #include "parallel_runtime.hpp"
 #include "tangent_factorisation.hpp"
@@ -41,16 +38,10 @@ void check(PetscErrorCode code, const char* call) {
   if (code != 0) throw std::runtime_error(std::string(call) + " returned PETSc error " + std::to_string(code));
 }
 
-// The processes' tangents summed into a PETSc matrix whose rows are distributed as those of
-// `rows_pattern` and preallocated from it, and a KSP on it; the subclasses choose the method.
+// A KSP on the assembled PETSc matrix; the subclasses choose the method.
 class PetscTangent : private RuntimeStarted, public TangentFactorisation {
  public:
-  PetscTangent(const IndexSet& owned_rows, const DynamicSparsityPattern& rows_pattern, MPI_Comm communicator)
-      : owned(owned_rows), communicator(communicator) {
-    if (!owned.is_contiguous()) throw std::logic_error("PETSc's rows of a process must be contiguous");
-    petsc_matrix.reinit(owned, owned, rows_pattern, communicator);
-    check(VecCreateMPI(communicator, PetscInt(owned.n_elements()), PetscInt(owned.size()), &rhs), "VecCreateMPI");
-    check(VecDuplicate(rhs, &x), "VecDuplicate");
+  explicit PetscTangent(MPI_Comm communicator) {
     check(KSPCreate(communicator, &ksp), "KSPCreate");
     check(KSPGetPC(ksp, &pc), "KSPGetPC");
   }
@@ -62,9 +53,13 @@ class PetscTangent : private RuntimeStarted, public TangentFactorisation {
   PetscTangent(const PetscTangent&) = delete;
   PetscTangent& operator=(const PetscTangent&) = delete;
 
-  void factorise(const SparseMatrix<double>& matrix) override {
-    copy_values(matrix);
-    check(KSPSetOperators(ksp, petsc_matrix, petsc_matrix), "KSPSetOperators");
+  void factorise(const PETScWrappers::MPI::SparseMatrix& matrix) override {
+    Mat a = matrix;
+    if (!rhs) {
+      check(MatCreateVecs(a, &x, &rhs), "MatCreateVecs");
+      rows = PetscInt(matrix.m());
+    }
+    check(KSPSetOperators(ksp, a, a), "KSPSetOperators");
     check(KSPSetUp(ksp), "KSPSetUp");
     PCFailedReason reason;
     check(PCGetFailedReason(pc, &reason), "PCGetFailedReason");
@@ -77,9 +72,11 @@ class PetscTangent : private RuntimeStarted, public TangentFactorisation {
 
   // b's owned rows in, x's out.
   void solve(ArrayView<double> rhs_and_solution) override {
-    if (rhs_and_solution.size() != owned.n_elements())
+    PetscInt owned = 0;
+    check(VecGetLocalSize(rhs, &owned), "VecGetLocalSize");
+    if (rhs_and_solution.size() != std::size_t(owned))
       throw std::logic_error("a right-hand side of " + std::to_string(rhs_and_solution.size()) + " rows for " +
-                             std::to_string(owned.n_elements()));
+                             std::to_string(owned));
     PetscScalar* values;
     check(VecGetArray(rhs, &values), "VecGetArray");
     std::copy(rhs_and_solution.begin(), rhs_and_solution.end(), values);
@@ -100,35 +97,15 @@ class PetscTangent : private RuntimeStarted, public TangentFactorisation {
   }
   KSP ksp = nullptr;
   PC pc = nullptr;
-  PETScWrappers::MPI::SparseMatrix petsc_matrix;
+  PetscInt rows = 0;  // of the matrix
 
  private:
-  // This process's matrix (of its own cells) added row by row, summed over the processes; the
-  // rows its cells do not touch are empty.
-  void copy_values(const SparseMatrix<double>& matrix) {
-    petsc_matrix = 0.0;
-    for (SparsityPattern::size_type row = 0; row < matrix.m(); ++row) {
-      columns.clear();
-      values.clear();
-      for (auto entry = matrix.begin(row); entry != matrix.end(row); ++entry) {
-        columns.push_back(entry->column());
-        values.push_back(entry->value());
-      }
-      petsc_matrix.add(row, columns.size(), columns.data(), values.data(), true, false);
-    }
-    petsc_matrix.compress(VectorOperation::add);
-  }
-  const IndexSet owned;
-  const MPI_Comm communicator;
-  std::vector<PETScWrappers::MatrixBase::size_type> columns;
-  std::vector<PetscScalar> values;
-  Vec rhs = nullptr, x = nullptr;
+  Vec rhs = nullptr, x = nullptr;  // made on the first factorisation, with the matrix's rows
 };
 
 class MumpsFactorisation final : public PetscTangent {
  public:
-  MumpsFactorisation(const IndexSet& owned_rows, const DynamicSparsityPattern& rows_pattern, MPI_Comm communicator)
-      : PetscTangent(owned_rows, rows_pattern, communicator) {
+  explicit MumpsFactorisation(MPI_Comm communicator) : PetscTangent(communicator) {
     check(KSPSetType(ksp, KSPPREONLY), "KSPSetType");
     check(PCSetType(pc, PCLU), "PCSetType");
     check(PCFactorSetMatSolverType(pc, MATSOLVERMUMPS), "PCFactorSetMatSolverType");
@@ -137,23 +114,22 @@ class MumpsFactorisation final : public PetscTangent {
   // INFOG(29): entries in the factors; RINFOG(3): flops of the elimination.
   std::string describe() const override {
     Mat factor;
-    PetscInt entries = 0, rows = 0;
+    PetscInt entries = 0, factor_rows = 0;
     PetscReal flops = 0.0;
     if (PCFactorGetMatrix(pc, &factor) != 0 || MatMumpsGetInfog(factor, 29, &entries) != 0 ||
-        MatMumpsGetRinfog(factor, 3, &flops) != 0 || MatGetSize(factor, &rows, nullptr) != 0)
+        MatMumpsGetRinfog(factor, 3, &flops) != 0 || MatGetSize(factor, &factor_rows, nullptr) != 0)
       return "";
     char line[160];
     std::snprintf(line, sizeof line, "factorisation: MUMPS LU of %ld rows, %.4g entries in L+U, %.4g flops\n",
-                  long(rows), double(entries), double(flops));
+                  long(factor_rows), double(entries), double(flops));
     return line;
   }
 };
 
 class GmresAmgSolver final : public PetscTangent {
  public:
-  GmresAmgSolver(double relative_tolerance, const IndexSet& owned_rows, const DynamicSparsityPattern& rows_pattern,
-                 MPI_Comm communicator)
-      : PetscTangent(owned_rows, rows_pattern, communicator), tolerance(relative_tolerance) {
+  GmresAmgSolver(double relative_tolerance, MPI_Comm communicator)
+      : PetscTangent(communicator), tolerance(relative_tolerance) {
     check(KSPSetType(ksp, KSPGMRES), "KSPSetType");
     check(KSPSetPCSide(ksp, PC_RIGHT), "KSPSetPCSide");
     check(KSPSetNormType(ksp, KSP_NORM_UNPRECONDITIONED), "KSPSetNormType");
@@ -163,9 +139,8 @@ class GmresAmgSolver final : public PetscTangent {
   }
   std::string name() const override { return "GMRES + BoomerAMG"; }
   std::string describe() const override {
-    PetscInt iterations = 0, rows = 0;
+    PetscInt iterations = 0;
     KSPGetIterationNumber(ksp, &iterations);
-    if (petsc_matrix.m() > 0) rows = PetscInt(petsc_matrix.m());
     char line[160];
     std::snprintf(line, sizeof line,
                   "linear solver: GMRES + BoomerAMG on %ld rows to %.3g relative, %ld iterations in the last solve\n",
@@ -188,26 +163,19 @@ class GmresAmgSolver final : public PetscTangent {
 
 }  // namespace
 
-std::unique_ptr<TangentFactorisation> make_mumps_factorisation(const IndexSet& owned_rows,
-                                                               const DynamicSparsityPattern& rows_pattern,
-                                                               MPI_Comm communicator) {
-  return std::make_unique<MumpsFactorisation>(owned_rows, rows_pattern, communicator);
+std::unique_ptr<TangentFactorisation> make_mumps_factorisation(MPI_Comm communicator) {
+  return std::make_unique<MumpsFactorisation>(communicator);
 }
 
-std::unique_ptr<TangentFactorisation> make_gmres_amg_solver(double relative_tolerance, const IndexSet& owned_rows,
-                                                            const DynamicSparsityPattern& rows_pattern,
-                                                            MPI_Comm communicator) {
-  return std::make_unique<GmresAmgSolver>(relative_tolerance, owned_rows, rows_pattern, communicator);
+std::unique_ptr<TangentFactorisation> make_gmres_amg_solver(double relative_tolerance, MPI_Comm communicator) {
+  return std::make_unique<GmresAmgSolver>(relative_tolerance, communicator);
 }
 
 std::unique_ptr<TangentFactorisation> make_tangent_factorisation(const scene::FemSettings& settings,
-                                                                 const IndexSet& owned_rows,
-                                                                 const DynamicSparsityPattern& rows_pattern,
                                                                  MPI_Comm communicator) {
   switch (settings.linear_solver) {
-    case scene::LinearSolver::mumps: return make_mumps_factorisation(owned_rows, rows_pattern, communicator);
-    case scene::LinearSolver::gmres_amg:
-      return make_gmres_amg_solver(settings.linear_tolerance, owned_rows, rows_pattern, communicator);
+    case scene::LinearSolver::mumps: return make_mumps_factorisation(communicator);
+    case scene::LinearSolver::gmres_amg: return make_gmres_amg_solver(settings.linear_tolerance, communicator);
     case scene::LinearSolver::umfpack: break;
   }
   return make_umfpack_factorisation();

@@ -4,9 +4,7 @@
 // (the bordered Newton of the path controls solves two). The sparsity pattern stays that of the
 // first call for the whole run, so what depends on it alone is done once.
 #include <deal.II/base/array_view.h>
-#include <deal.II/base/index_set.h>
-#include <deal.II/lac/dynamic_sparsity_pattern.h>
-#include <deal.II/lac/sparse_matrix.h>
+#include <deal.II/lac/petsc_sparse_matrix.h>
 
 #include <mpi.h>
 
@@ -20,10 +18,10 @@ namespace crushband::fem {
 class TangentFactorisation {
  public:
   virtual ~TangentFactorisation() = default;
-  // Of `matrix`, whose pattern must be that of the first call; on N processes, the sum of the
-  // processes' matrices (each assembles its own cells, into a pattern of those cells). Throws
-  // std::runtime_error whose message says "singular" when the matrix is.
-  virtual void factorise(const dealii::SparseMatrix<double>& matrix) = 0;
+  // Of `matrix` (PETSc's, its rows distributed over the processes, assembled), whose pattern must
+  // be that of the first call. Throws std::runtime_error whose message says "singular" when the
+  // matrix is.
+  virtual void factorise(const dealii::PETScWrappers::MPI::SparseMatrix& matrix) = 0;
   // x = A⁻¹ b in place with the last factorisation, b and x this process's rows (all on one
   // process); throws std::runtime_error when an iterative solver does not reach its tolerance.
   virtual void solve(dealii::ArrayView<double> rhs_and_solution) = 0;
@@ -32,24 +30,15 @@ class TangentFactorisation {
   virtual std::string describe() const = 0;
 };
 
-// UMFPACK with its symbolic analysis kept for the run (umfpack_factorisation.cpp).
+// UMFPACK on one process, with its symbolic analysis kept for the run (umfpack_factorisation.cpp).
 std::unique_ptr<TangentFactorisation> make_umfpack_factorisation();
 // MUMPS's LU, or GMRES with BoomerAMG to the relative tolerance, through PETSc
-// (petsc_factorisation.cpp), over the processes of `communicator`. This process's matrix rows are
-// `owned_rows` (contiguous; all rows on one process), and `rows_pattern` holds them (among
-// others) with the columns of all cells, which preallocate PETSc's matrix (deal.II's
-// SparsityTools::distribute_sparsity_pattern gives it). MPI and PETSc start on the first call
-// (parallel_runtime.hpp).
-std::unique_ptr<TangentFactorisation> make_mumps_factorisation(const dealii::IndexSet& owned_rows,
-                                                               const dealii::DynamicSparsityPattern& rows_pattern,
-                                                               MPI_Comm communicator);
-std::unique_ptr<TangentFactorisation> make_gmres_amg_solver(double relative_tolerance, const dealii::IndexSet& owned_rows,
-                                                            const dealii::DynamicSparsityPattern& rows_pattern,
-                                                            MPI_Comm communicator);
-// The one [fem] linear_solver asks for (UMFPACK does not read the pattern).
+// (petsc_factorisation.cpp), over the processes of `communicator`. MPI and PETSc start on the
+// first call (parallel_runtime.hpp).
+std::unique_ptr<TangentFactorisation> make_mumps_factorisation(MPI_Comm communicator);
+std::unique_ptr<TangentFactorisation> make_gmres_amg_solver(double relative_tolerance, MPI_Comm communicator);
+// The one [fem] linear_solver asks for.
 std::unique_ptr<TangentFactorisation> make_tangent_factorisation(const scene::FemSettings& settings,
-                                                                 const dealii::IndexSet& owned_rows,
-                                                                 const dealii::DynamicSparsityPattern& rows_pattern,
                                                                  MPI_Comm communicator);
 
 }  // namespace crushband::fem

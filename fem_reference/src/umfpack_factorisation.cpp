@@ -5,15 +5,16 @@
 // UMFPACK's "best" (AMD, METIS and CHOLMOD's nested dissection tried, the best kept), not its
 // default AMD: on the Tuffeau pattern AMD stays best at 2 mm (22578 dofs), while METIS's nested
 // dissection needs 2.2x fewer flops at 1 mm (89253 dofs) and 2.7x fewer at 0.5 mm (354903);
-// the extra orderings cost seconds, once per run.
+// the extra orderings cost seconds, once per run. The matrix is PETSc's on one process, read row by
+// row (MatGetRow gives the columns ascending, as UMFPACK wants them).
 #include <algorithm>
 #include <array>
 #include <cstdio>
-#include <numeric>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include <petscmat.h>
 #include <umfpack.h>
 
 #include "tangent_factorisation.hpp"
@@ -31,19 +32,19 @@ class UmfpackFactorisation final : public TangentFactorisation {
   UmfpackFactorisation(const UmfpackFactorisation&) = delete;
   UmfpackFactorisation& operator=(const UmfpackFactorisation&) = delete;
 
-  void factorise(const SparseMatrix<double>& matrix) override;
+  void factorise(const PETScWrappers::MPI::SparseMatrix& matrix) override;
   void solve(ArrayView<double> rhs_and_solution) override;
   std::string name() const override { return "UMFPACK"; }
   std::string describe() const override;
 
  private:
-  void analyse(const SparsityPattern& pattern);
+  // Reads the matrix's values, and its pattern when `pattern` (true on the first call); false
+  // when the pattern is not that of the first call.
+  bool read(Mat matrix, bool pattern);
   void free_numeric();
 
-  // The pattern, rows sorted by column; sorted_position[k]: where the k-th stored entry goes.
-  std::vector<SuiteSparse_long> row_start, column;
-  std::vector<std::size_t> sorted_position;
-  std::vector<double> value, rhs;  // the matrix's values; b of a solve
+  std::vector<SuiteSparse_long> row_start, column;  // the pattern (compressed rows)
+  std::vector<double> value, rhs;                   // the matrix's values; b of a solve
   std::array<double, UMFPACK_CONTROL> control{};
   std::array<double, UMFPACK_INFO> info{};
   void* symbolic = nullptr;
@@ -65,38 +66,37 @@ void UmfpackFactorisation::free_numeric() {
   numeric = nullptr;
 }
 
-// deal.II stores the diagonal first in each row; UMFPACK wants the columns ascending.
-void UmfpackFactorisation::analyse(const SparsityPattern& pattern) {
-  const auto n = pattern.n_rows();
-  row_start.assign(n + 1, 0);
-  column.resize(pattern.n_nonzero_elements());
-  sorted_position.resize(pattern.n_nonzero_elements());
-  value.resize(pattern.n_nonzero_elements());
+bool UmfpackFactorisation::read(Mat matrix, bool pattern) {
+  PetscInt n = 0;
+  if (MatGetSize(matrix, &n, nullptr) != 0) throw std::runtime_error("MatGetSize failed");
+  if (pattern) row_start.assign(std::size_t(n) + 1, 0), column.clear(), value.clear();
   std::size_t k = 0;
-  std::vector<std::size_t> order;
-  for (SparsityPattern::size_type row = 0; row < n; ++row) {
-    const auto first = std::size_t(row_start[row]);
-    row_start[row + 1] = SuiteSparse_long(first + pattern.row_length(row));
-    order.resize(pattern.row_length(row));
-    std::iota(order.begin(), order.end(), std::size_t(0));
-    std::sort(order.begin(), order.end(),
-              [&](std::size_t a, std::size_t b) { return pattern.column_number(row, a) < pattern.column_number(row, b); });
-    for (std::size_t s = 0; s < order.size(); ++s) {
-      column[first + s] = SuiteSparse_long(pattern.column_number(row, order[s]));
-      sorted_position[k + order[s]] = first + s;
+  for (PetscInt row = 0; row < n; ++row) {
+    PetscInt length = 0;
+    const PetscInt* columns = nullptr;
+    const PetscScalar* values = nullptr;
+    if (MatGetRow(matrix, row, &length, &columns, &values) != 0) throw std::runtime_error("MatGetRow failed");
+    const bool same = pattern || (row_start[std::size_t(row) + 1] - row_start[std::size_t(row)] == length &&
+                                  std::equal(columns, columns + length, column.begin() + std::ptrdiff_t(k)));
+    if (pattern) {
+      column.insert(column.end(), columns, columns + length);
+      value.insert(value.end(), values, values + length);
+      row_start[std::size_t(row) + 1] = SuiteSparse_long(column.size());
+    } else if (same) {
+      std::copy(values, values + length, value.begin() + std::ptrdiff_t(k));
     }
-    k += order.size();
+    k += std::size_t(length);
+    MatRestoreRow(matrix, row, &length, &columns, &values);
+    if (!same) return false;
   }
+  return true;
 }
 
-void UmfpackFactorisation::factorise(const SparseMatrix<double>& matrix) {
+void UmfpackFactorisation::factorise(const PETScWrappers::MPI::SparseMatrix& matrix) {
   const bool first = !symbolic;
-  if (first) analyse(matrix.get_sparsity_pattern());
-  std::size_t k = 0;
-  for (SparsityPattern::size_type row = 0; row < matrix.m(); ++row)
-    for (auto entry = matrix.begin(row); entry != matrix.end(row); ++entry) value[sorted_position[k++]] = entry->value();
+  if (!read(matrix, first)) throw std::logic_error("UMFPACK: the tangent's pattern changed after the first call");
   if (first) {
-    const auto n = SuiteSparse_long(matrix.m());
+    const auto n = SuiteSparse_long(row_start.size() - 1);
     const auto status = umfpack_dl_symbolic(n, n, row_start.data(), column.data(), value.data(), &symbolic,
                                             control.data(), info.data());
     if (status != UMFPACK_OK) throw std::runtime_error("umfpack_dl_symbolic returned status " + std::to_string(status));
