@@ -232,7 +232,6 @@ struct GradientDamageSolver::Impl : private RuntimeStarted {
   template <class F>
   void for_each_point(F&& f) const;    // every PointHistory of this process, in active-cell/q order
   bool owned(const typename Triangulation<2>::active_cell_iterator& cell) const;  // by this process
-  const OwnedDof& dof_info(types::global_dof_index i) const { return owned_dof[i - owned_dofs.nth_index_in_set(0)]; }
 
   // Reductions over the processes (identity on one): the sum arrives with the same bits on every
   // process (summed on the first, then broadcast; MPI's Allreduce does not promise that).
@@ -245,6 +244,10 @@ struct GradientDamageSolver::Impl : private RuntimeStarted {
   bool failed_on_any_rank(std::string& failure) const;
   // The value of the first process that has one, on all; nullopt when none has.
   std::optional<double> from_first_holder(const std::optional<double>& value) const;
+  // What f gives of the cell holding (x, y) and the point in its reference cell, on every
+  // process, from the one that owns the cell (owned_cell_around); invalid_argument outside the mesh.
+  using CellPoint = std::pair<typename Triangulation<2>::active_cell_iterator, Point<2>>;
+  double value_at(double x, double y, const std::function<double(const CellPoint&)>& f) const;
   // The average over its points (cell_average) of the cell around (x, y), on every process.
   double cell_value_at(double x, double y, const std::function<double(const material::State&)>& f) const;
   // constraints.distribute(v) and the ghost values of v updated: collective.
@@ -312,7 +315,6 @@ struct GradientDamageSolver::Impl : private RuntimeStarted {
   double cell_average(const typename Triangulation<2>::active_cell_iterator& cell,
                       const std::function<double(const material::State&)>& f) const;  // over its points
   // The cell holding (x, y) and the point in its reference cell, if this process owns that cell.
-  using CellPoint = std::pair<typename Triangulation<2>::active_cell_iterator, Point<2>>;
   std::optional<CellPoint> owned_cell_around(double x, double y) const;
 
   // The data, grouped by what they serve.
@@ -705,12 +707,16 @@ std::optional<double> GradientDamageSolver::Impl::from_first_holder(const std::o
   return v;
 }
 
-double GradientDamageSolver::Impl::cell_value_at(double x, double y,
-                                                 const std::function<double(const material::State&)>& f) const {
+double GradientDamageSolver::Impl::value_at(double x, double y, const std::function<double(const CellPoint&)>& f) const {
   const auto cell = owned_cell_around(x, y);
-  const auto value = from_first_holder(cell ? std::optional<double>(cell_average(cell->first, f)) : std::nullopt);
+  const auto value = from_first_holder(cell ? std::optional<double>(f(*cell)) : std::nullopt);
   if (!value) throw std::invalid_argument("no cell of the mesh holds (" + std::to_string(x) + ", " + std::to_string(y) + ")");
   return *value;
+}
+
+double GradientDamageSolver::Impl::cell_value_at(double x, double y,
+                                                 const std::function<double(const material::State&)>& f) const {
+  return value_at(x, y, [&](const CellPoint& cell) { return cell_average(cell.first, f); });
 }
 
 void GradientDamageSolver::Impl::distribute(const AffineConstraints<double>& constraints, DistributedVector& v) {
@@ -1555,18 +1561,14 @@ Measures GradientDamageSolver::measures() const {
 double GradientDamageSolver::nonlocal_strain_at(double x, double y) const {
   const Impl& m = *impl_;
   if (!m.gradient) return m.cell_value_at(x, y, [](const material::State& s) { return s.kappa; });
-  std::optional<double> mine;
-  if (const auto cell = m.owned_cell_around(x, y)) {
-    FEValues<2> values(m.fe, Quadrature<2>(cell->second), update_values);
-    values.reinit(typename DoFHandler<2>::active_cell_iterator(&m.triangulation, cell->first->level(),
-                                                                cell->first->index(), &m.dof_handler));
+  return m.value_at(x, y, [&m](const Impl::CellPoint& cell) {
+    FEValues<2> values(m.fe, Quadrature<2>(cell.second), update_values);
+    values.reinit(typename DoFHandler<2>::active_cell_iterator(&m.triangulation, cell.first->level(),
+                                                                cell.first->index(), &m.dof_handler));
     std::vector<double> value(1);
     values[m.nonlocal].get_function_values(m.committed_solution, value);
-    mine = value[0];
-  }
-  const auto value = m.from_first_holder(mine);
-  if (!value) throw std::invalid_argument("no cell of the mesh holds (" + std::to_string(x) + ", " + std::to_string(y) + ")");
-  return *value;
+    return value[0];
+  });
 }
 
 double GradientDamageSolver::accumulated_plastic_strain_at(double x, double y) const {

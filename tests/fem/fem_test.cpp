@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <functional>
 #include <map>
 #include <sched.h>
@@ -597,8 +598,8 @@ TEST(Fem, TheOutputScheduleSkipsTheIntervalsALongStepCrossed) {
   EXPECT_NEAR(p.next_output, 0.014, 1e-15);
 }
 
-// A checkpoint with a changed byte, a truncated one and one of another scene are input errors
-// that say so.
+// A checkpoint with a changed byte, a truncated one, one of another scene and one of an older
+// format are input errors that say so.
 TEST(Fem, ACorruptedOrForeignCheckpointIsRefused) {
   const scene::Scene s = fem_scene("bentheim", 10e-3, 20e-3, 2e-3, -50e6);
   GradientDamageSolver solver(s);
@@ -626,6 +627,17 @@ TEST(Fem, ACorruptedOrForeignCheckpointIsRefused) {
   other.text = "another scene";
   EXPECT_NE(message(other).find("checkpoint written for another scene"), std::string::npos) << message(other);
   EXPECT_EQ(message(s), "accepted");
+  {  // the same checkpoint under the header of format 4 (the history in the serial mesh's cell order)
+    std::ifstream in(file, std::ios::binary);
+    std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    in.close();
+    bytes.replace(bytes.find("checkpoint 5"), 12, "checkpoint 4");
+    std::ofstream(file, std::ios::binary | std::ios::trunc) << bytes;
+  }
+  EXPECT_NE(message(s).find("a checkpoint of format 'crushband FEM checkpoint 4', which this build (format "
+                            "'crushband FEM checkpoint 5') does not read"),
+            std::string::npos)
+      << message(s);
   std::filesystem::remove(file);
 }
 

@@ -89,10 +89,10 @@ class GradientDamageSolver {
   double step_dissipation() const;
   void commit();  // the converged iterate becomes the history (docs/model.md §5: only converged steps)
   void reject();  // back to the committed solution
-  // The committed state (solution, reactions, quadrature-point history) as a boost archive, and
-  // back into a solver of the same scene; restoring one of another mesh throws
-  // std::invalid_argument. On N processes every one must call it, and the first one's archive
-  // holds the whole history (the others' do not), which any number of processes restores.
+  // The committed state (solution, reactions, quadrature-point history, cell by cell under its
+  // CellId) as a boost archive, and back into a solver of the same scene; restoring one of another
+  // mesh throws std::invalid_argument. On N processes every one must call it, and the first one's
+  // archive holds every cell (the others' none), which any number of processes restores.
   std::string committed_state() const;
   void restore_committed_state(const std::string& archive);
 
@@ -108,18 +108,19 @@ class GradientDamageSolver {
   double nonlocal_strain_at(double x, double y) const;  // ε̄ (ε_eq for local models)
   double accumulated_plastic_strain_at(double x, double y) const;  // cell value around (x, y)
   double damage_at(double x, double y) const;
-  std::vector<CellSample> cell_samples() const;
+  std::vector<CellSample> cell_samples() const;  // every cell on every process, in CellId order
   // A state field of the output (damage, kappa, pc, eps_acc_p, stress_xx/yy/zz/xy) projected to
-  // the nodes of a continuous Q1 field (L2), as the VTU files carry it.
+  // the nodes of a continuous Q1 field (L2), as the VTU files carry it: the nodes this process
+  // owns (all of them on one).
   std::vector<double> nodal_field(const std::string& name) const;
-  std::size_t dofs() const;
-  std::size_t cells() const;
+  std::size_t dofs() const;   // of the whole mesh
+  std::size_t cells() const;  // of the whole mesh
   double width() const;
   double height() const;
   // Σ dt of the committed steps [s], the clock of the viscous damage regularisation.
   double time() const;
-  // Wall time since construction by phase: setup, assembly, factorisation (UMFPACK's numeric LU),
-  // solve (its back-substitution), constraints, the caller's phases given to timed() (output,
+  // Wall time since construction by phase: setup, assembly, factorisation (the LU's numeric
+  // factorisation), solve (its back-substitution), constraints, the caller's phases given to timed() (output,
   // figures); then the material update, the part of assembly in the quadrature-point updates
   // (summed over the assembly threads), and "other", the time outside all phases.
   std::vector<PhaseTime> phase_times() const;
