@@ -646,7 +646,8 @@ types::global_dof_index GradientDamageSolver::Impl::nearest_vertex_dof(const Poi
       for (unsigned v = 0; v < cell->n_vertices(); ++v) {
         const Point<2> p = cell->vertex(v);
         if (bottom_only && std::abs(p[1]) >= 1e-9 * scene.geometry.height) continue;
-        const std::array<double, 4> candidate{p.distance(target), p[0], p[1], double(cell->vertex_dof_index(v, component))};
+        const std::array<double, 4> candidate{p.distance(target), p[0], p[1],
+                                              double(cell->vertex_dof_index(v, component))};
         if (std::lexicographical_compare(candidate.begin(), candidate.begin() + 3, best.begin(), best.begin() + 3))
           best = candidate;
       }
@@ -710,7 +711,8 @@ std::optional<double> GradientDamageSolver::Impl::from_first_holder(const std::o
 double GradientDamageSolver::Impl::value_at(double x, double y, const std::function<double(const CellPoint&)>& f) const {
   const auto cell = owned_cell_around(x, y);
   const auto value = from_first_holder(cell ? std::optional<double>(f(*cell)) : std::nullopt);
-  if (!value) throw std::invalid_argument("no cell of the mesh holds (" + std::to_string(x) + ", " + std::to_string(y) + ")");
+  if (!value)
+    throw std::invalid_argument("no cell of the mesh holds (" + std::to_string(x) + ", " + std::to_string(y) + ")");
   return *value;
 }
 
@@ -1261,11 +1263,11 @@ void GradientDamageSolver::Impl::commit_step() {
   if (!dynamic) return;
   for (unsigned i = 0; i < owned_dof.size(); ++i) {
     const OwnedDof& d = owned_dof[i];
-    velocity.local_element(i) =
-        d.platen     ? (d.top_y ? -platen_velocity : 0.0)
-        : d.nonlocal ? 0.0
-                     : velocity.local_element(i) + step_time * ((1.0 - integrator.gamma) * acceleration.local_element(i) +
-                                                                integrator.gamma * iterate_acceleration.local_element(i));
+    const double v_n = velocity.local_element(i), a_n = acceleration.local_element(i);
+    const double a = iterate_acceleration.local_element(i);
+    velocity.local_element(i) = d.platen     ? (d.top_y ? -platen_velocity : 0.0)
+                                : d.nonlocal ? 0.0
+                                             : v_n + step_time * ((1.0 - integrator.gamma) * a_n + integrator.gamma * a);
   }
   velocity.update_ghost_values();
   acceleration = iterate_acceleration;
@@ -1340,7 +1342,8 @@ void GradientDamageSolver::Impl::restore_cells(const CheckpointCells& cells) {
     cell->get_dof_indices(dofs);
     for (std::size_t v = 0; v < vectors.size(); ++v)
       for (std::size_t i = 0; i < dofs.size(); ++i)
-        if (owned_dofs.is_element(dofs[i])) (*vectors[v])(dofs[i]) = cells.dof_values[c * per_cell + v * dofs.size() + i];
+        if (owned_dofs.is_element(dofs[i]))
+          (*vectors[v])(dofs[i]) = cells.dof_values[c * per_cell + v * dofs.size() + i];
     const auto& history = cell_history[cell->active_cell_index()];
     for (std::size_t q = 0; q < points; ++q) history[q]->committed = history[q]->iterate = cells.states[c * points + q];
   }
@@ -1458,7 +1461,8 @@ double GradientDamageSolver::platen_displacement() const { return impl_->top_dis
 
 double GradientDamageSolver::step_dissipation() const {
   const Impl& m = *impl_;
-  return m.dissipation_of_iterate(m.dot(m.committed_full_residual, m.top_indicator), m.dot(m.full_residual, m.top_indicator));
+  return m.dissipation_of_iterate(m.dot(m.committed_full_residual, m.top_indicator),
+                                  m.dot(m.full_residual, m.top_indicator));
 }
 
 void GradientDamageSolver::commit() { impl_->commit(); }

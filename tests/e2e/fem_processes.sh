@@ -13,7 +13,8 @@ command -v mpirun > /dev/null || { echo "no mpirun: run scripts/install-deps.sh 
 two=(mpirun --allow-run-as-root --oversubscribe -np 2)
 # Refined in the neck, so that the processes hold different cells and hanging nodes at their
 # boundaries; p_c0 heterogeneous (2 %), so that its draw is held to be that of one process too.
-scene=("$cases/bentheim_notched.toml" --set fem.element_size=2.0e-3 --set fem.neck_element_size=1.0e-3 --set loading.final_strain=0.0075
+scene=("$cases/bentheim_notched.toml" --set fem.element_size=2.0e-3 --set fem.neck_element_size=1.0e-3
+  --set loading.final_strain=0.0075
   --set 'heterogeneity.field="pc0"' --set heterogeneity.relative_sd=0.02 --set heterogeneity.seed=20262)
 fail() { echo "$1"; cat "$out"/*.log; exit 1; }
 field() { "$python" -c "import json, sys; print(json.load(open(sys.argv[1]))[sys.argv[2]])" "$1/summary.json" "$2"; }

@@ -61,7 +61,9 @@ struct PhaseTime {
 // Hooks for verification problems the scene format does not describe.
 struct Customisation {
   std::function<double(double x, double y)> stiffness_scale;  // E(x) = scale·E
-  double mesh_distortion = 0.0;  // random interior-vertex shift, as a fraction of the cell size
+  // Random interior-vertex shift, as a fraction of the cell size (deal.II's distort_random, seed 7;
+  // on N processes each moves its own vertices, so the realisation depends on the partition).
+  double mesh_distortion = 0.0;
 };
 
 class GradientDamageSolver {
