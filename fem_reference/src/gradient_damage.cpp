@@ -20,10 +20,9 @@
 #include <deal.II/base/quadrature_point_data.h>
 #include <deal.II/base/quadrature_lib.h>
 #include <deal.II/base/timer.h>
-#include <deal.II/distributed/tria.h>
 #include <deal.II/base/work_stream.h>
+#include <deal.II/distributed/tria.h>
 #include <deal.II/dofs/dof_handler.h>
-#include <deal.II/dofs/dof_renumbering.h>
 #include <deal.II/dofs/dof_tools.h>
 #include <deal.II/fe/fe_nothing.h>
 #include <deal.II/fe/fe_q.h>
@@ -1702,7 +1701,7 @@ std::string GradientDamageSolver::write_snapshot(const std::filesystem::path& fo
   flags.physical_units = {{"u", "m"}, {"stress_xx", "Pa"}, {"stress_yy", "Pa"}, {"stress_zz", "Pa"},
                           {"stress_xy", "Pa"}, {"pc", "Pa"}};
   out.set_flags(flags);
-  const std::string stem = "solution_" + std::to_string(index);
+  const std::string series = "solution", stem = series + "_" + std::to_string(index);  // deal.II's naming
   std::string listed = stem + ".vtu", failure;
   try {
     if (m.n_ranks == 1) {
@@ -1710,7 +1709,7 @@ std::string GradientDamageSolver::write_snapshot(const std::filesystem::path& fo
       out.write_vtu(vtu);
       if (!vtu) failure = (folder / listed).string() + ": cannot write";
     } else {
-      listed = std::filesystem::path(out.write_vtu_with_pvtu_record(folder.string() + "/", "solution", unsigned(index),
+      listed = std::filesystem::path(out.write_vtu_with_pvtu_record(folder.string() + "/", series, unsigned(index),
                                                                     m.communicator, numbers::invalid_unsigned_int, 0))
                    .filename()
                    .string();

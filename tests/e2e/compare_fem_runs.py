@@ -1,8 +1,8 @@
 # Two FEM runs of one scene against each other, as made on different numbers of processes:
 #   compare_fem_runs.py RUN_A RUN_B
 # They must take the same load steps (γ_a in every row of curve.csv, to 1e-9) and agree on every
-# measured column, and on the last snapshot's fields (read with meshio), to 1e-6 of the column's
-# (or field's) largest magnitude. A snapshot of N processes is a pvtu whose pieces (one per
+# measured column, on the last snapshot's fields (read with meshio) and on final_cells.csv (the
+# same cells in the same order), to 1e-6 of the column's (or field's) largest magnitude. A snapshot of N processes is a pvtu whose pieces (one per
 # process) meshio reads one by one: every cell in exactly one piece, so the pieces' points joined
 # are a one-process VTU's in another order, and both are compared sorted by position. The runs differ only in the order of their sums over the
 # processes, about 1e-13 relative; Newton stops at residuals of 1e-8 of its reference, so 1e-6
@@ -17,6 +17,8 @@ import numpy as np
 
 TOLERANCE = 1e-6
 FIELDS = ["u", "nonlocal_eq_strain", "damage", "eps_acc_p", "stress_yy"]
+CELL_PLACE = ["x", "y", "width", "height"]
+CELL_FIELDS = ["eps_acc_p", "damage", "pc", "kappa"]
 COLUMNS = ["axial_force", "bottom_force", "face_force", "von_mises_q", "max_damage", "kinetic_energy",
            "external_work", "confinement_work"]
 
@@ -25,9 +27,13 @@ def fail(message):
     sys.exit(f"compare_fem_runs: {message}")
 
 
-def curve(run):
-    with open(run / "curve.csv") as f:
+def curve_like(file):
+    with open(file) as f:
         return [{k: float(v) for k, v in row.items()} for row in csv.DictReader(f)]
+
+
+def curve(run):
+    return curve_like(run / "curve.csv")
 
 
 def last_snapshot(run):
@@ -71,6 +77,15 @@ for field in FIELDS:
     d = relative_difference(fa[field], fb[field])
     if d > TOLERANCE:
         fail(f"the last snapshot's {field} differs by {d:.3g} of its largest value")
+# final_cells.csv: every cell in one order (deal.II's CellId, whatever the partition), the same
+# centres and extents, the fields to the bound.
+cells_a, cells_b = curve_like(a_dir / "final_cells.csv"), curve_like(b_dir / "final_cells.csv")
+if len(cells_a) != len(cells_b) or any(x[k] != y[k] for x, y in zip(cells_a, cells_b) for k in CELL_PLACE):
+    fail(f"final_cells.csv lists other cells or another order ({len(cells_a)} and {len(cells_b)} rows)")
+for column in CELL_FIELDS:
+    d = relative_difference(np.array([r[column] for r in cells_a]), np.array([r[column] for r in cells_b]))
+    if d > TOLERANCE:
+        fail(f"final_cells.csv's {column} differs by {d:.3g} of its largest value")
 worst = max(relative_difference(np.array([r[c] for r in a]), np.array([r[c] for r in b])) for c in COLUMNS)
 print(f"compare_fem_runs: {len(a)} rows, the same steps; largest difference {worst:.2g} (bound {TOLERANCE:g}); "
-      f"the last snapshots' fields agree ({na} and {nb} pieces); max damage {a[-1]['max_damage']:.3g}")
+      f"the last snapshots' fields agree ({na} and {nb} pieces), and the end cells; max damage {a[-1]['max_damage']:.3g}")
