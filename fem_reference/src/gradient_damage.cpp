@@ -303,6 +303,11 @@ struct GradientDamageSolver::Impl : private RuntimeStarted {
     void serialize(Archive& archive, const unsigned /*version*/) { archive & keys & dof_values & states; }
   };
   CheckpointCells checkpoint_cells() const;
+  // The vectors a checkpoint keeps at each cell's dofs: the committed solution, reactions, v, a.
+  template <class Self>
+  static auto checkpointed_vectors(Self& self) {
+    return std::array{&self.committed_solution, &self.committed_full_residual, &self.velocity, &self.acceleration};
+  }
   void restore_cells(const CheckpointCells& cells);  // this process's cells, committed and iterate
 
   // Output (step-44's output_results) and sampling
@@ -1282,8 +1287,7 @@ void GradientDamageSolver::Impl::reject() {
 // Each process sends its cells to the first, which orders them by their keys: the checkpoint
 // does not depend on the partition, so a run resumes on any number of processes.
 GradientDamageSolver::Impl::CheckpointCells GradientDamageSolver::Impl::checkpoint_cells() const {
-  const std::array<const DistributedVector*, 4> vectors{&committed_solution, &committed_full_residual, &velocity,
-                                                        &acceleration};
+  const auto vectors = checkpointed_vectors(*this);
   CheckpointCells mine;
   Vector<double> values(fe.n_dofs_per_cell());
   for (const auto& cell : dof_handler.active_cell_iterators())
@@ -1295,7 +1299,6 @@ GradientDamageSolver::Impl::CheckpointCells GradientDamageSolver::Impl::checkpoi
       }
       for (const auto& point : cell_history[cell->active_cell_index()]) mine.states.push_back(point->committed);
     }
-  if (n_ranks == 1) return mine;
   const std::vector<CheckpointCells> parts = Utilities::MPI::gather(communicator, mine, 0);
   CheckpointCells all;
   if (rank != 0) return all;
@@ -1318,7 +1321,8 @@ GradientDamageSolver::Impl::CheckpointCells GradientDamageSolver::Impl::checkpoi
 // Every process reads the whole mesh's cells and keeps its own: their points' states and the
 // values at the dofs it owns.
 void GradientDamageSolver::Impl::restore_cells(const CheckpointCells& cells) {
-  const std::size_t per_cell = 4 * fe.n_dofs_per_cell(), points = quadrature.size();
+  const auto vectors = checkpointed_vectors(*this);
+  const std::size_t per_cell = vectors.size() * fe.n_dofs_per_cell(), points = quadrature.size();
   const auto n_cells = triangulation.n_global_active_cells();
   if (cells.keys.size() != n_cells || cells.dof_values.size() != cells.keys.size() * per_cell ||
       cells.states.size() != cells.keys.size() * points)
@@ -1326,8 +1330,6 @@ void GradientDamageSolver::Impl::restore_cells(const CheckpointCells& cells) {
                                 std::to_string(n_cells));
   std::map<CellKey, std::size_t> index;
   for (std::size_t c = 0; c < cells.keys.size(); ++c) index.emplace(cells.keys[c], c);
-  const std::array<DistributedVector*, 4> vectors{&committed_solution, &committed_full_residual, &velocity,
-                                                  &acceleration};
   std::vector<types::global_dof_index> dofs(fe.n_dofs_per_cell());
   std::string missing;
   for (const auto& cell : dof_handler.active_cell_iterators()) {
@@ -1595,8 +1597,7 @@ std::vector<CellSample> GradientDamageSolver::cell_samples() const {
                        m.cell_average(cell, [](const material::State& s) { return s.pc; }),
                        m.cell_average(cell, [](const material::State& s) { return s.kappa; })}});
   std::vector<std::pair<CellKey, std::array<double, 8>>> all;
-  for (auto& part : m.n_ranks == 1 ? std::vector<decltype(mine)>{std::move(mine)}
-                                   : Utilities::MPI::all_gather(m.communicator, mine))
+  for (auto& part : Utilities::MPI::all_gather(m.communicator, mine))
     all.insert(all.end(), part.begin(), part.end());
   std::sort(all.begin(), all.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
   std::vector<CellSample> out;
