@@ -2,11 +2,12 @@
 #   compare_fem_runs.py RUN_A RUN_B
 # They must take the same load steps (γ_a in every row of curve.csv, to 1e-9) and agree on every
 # measured column, on the last snapshot's fields (read with meshio) and on final_cells.csv (the
-# same cells in the same order), to 1e-6 of the column's (or field's) largest magnitude. A snapshot of N processes is a pvtu whose pieces (one per
-# process) meshio reads one by one: every cell in exactly one piece, so the pieces' points joined
-# are a one-process VTU's in another order, and both are compared sorted by position. The runs differ only in the order of their sums over the
-# processes, about 1e-13 relative; Newton stops at residuals of 1e-8 of its reference, so 1e-6
-# is far above rounding and far below any missing term. Run with Debian's /usr/bin/python3.
+# same cells in the same order), to 1e-6 of the column's (or field's) largest magnitude.
+# A snapshot of N processes is a pvtu whose pieces (one per process) meshio reads one by one:
+# every cell in exactly one piece, so the pieces' points joined are a one-process VTU's in another
+# order, and both are compared sorted by position. The runs differ only in the order of their sums
+# over the processes, about 1e-13 relative; Newton stops at residuals of 1e-8 of its reference,
+# so 1e-6 is far above rounding and far below any missing term. Run with Debian's /usr/bin/python3.
 import csv
 import sys
 import xml.etree.ElementTree as ET
